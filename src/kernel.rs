@@ -1,0 +1,221 @@
+//! Smoothing kernels W(r, h) and their radial derivatives dW/dr.
+//!
+//! All kernels are radial and normalised in 2D (`crate::dim::DIM`). The
+//! gradient used by every pair term is grad_a W_ab = (r_ab / r_ab) dW/dr
+//! (method.md §1, notation).
+
+use std::f64::consts::PI;
+
+/// A radial smoothing kernel of smoothing length `h`.
+pub trait Kernel: Copy + Send + Sync {
+    /// W(r): the kernel value at distance r >= 0.
+    fn w(&self, r: f64) -> f64;
+    /// dW/dr at distance r >= 0 (zero at r = 0).
+    fn dw_dr(&self, r: f64) -> f64;
+    /// The radius beyond which the kernel is zero (or cut off).
+    fn support(&self) -> f64;
+    /// The smoothing length h.
+    fn h(&self) -> f64;
+    /// (dW/dr) / r, finite at r = 0: the factor that turns r_ab into grad_a W_ab.
+    fn grad_factor(&self, r: f64) -> f64;
+}
+
+/// The seed's Gaussian kernel (method.md eq. 14), cut at 3h:
+/// W = exp(-(r/h)^2) / (sqrt(pi) h)^2. Its integral over the cut disk is
+/// 1 - e^-9 (the tail beyond 3h is dropped, as every code does).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gaussian {
+    h: f64,
+    inv_h2: f64,
+    norm: f64,
+}
+
+impl Gaussian {
+    /// Support radius in units of h.
+    pub const CUTOFF: f64 = 3.0;
+    pub fn new(h: f64) -> Self {
+        Gaussian {
+            h,
+            inv_h2: 1.0 / (h * h),
+            norm: 1.0 / (PI * h * h),
+        }
+    }
+}
+
+impl Kernel for Gaussian {
+    #[inline(always)]
+    fn w(&self, r: f64) -> f64 {
+        if r >= Self::CUTOFF * self.h {
+            return 0.0;
+        }
+        self.norm * (-(r * r) * self.inv_h2).exp()
+    }
+    #[inline(always)]
+    fn dw_dr(&self, r: f64) -> f64 {
+        r * self.grad_factor(r)
+    }
+    #[inline(always)]
+    fn grad_factor(&self, r: f64) -> f64 {
+        // d/dr exp(-r^2/h^2) = -2 r / h^2 exp(-r^2/h^2); the cut is left to the
+        // neighbour search (pairs beyond 3h are never visited) but kept here
+        // for callers that evaluate the kernel directly.
+        let inside = (r < Self::CUTOFF * self.h) as i32 as f64;
+        inside * (-2.0 * self.inv_h2) * self.norm * (-(r * r) * self.inv_h2).exp()
+    }
+    fn support(&self) -> f64 {
+        Self::CUTOFF * self.h
+    }
+    fn h(&self) -> f64 {
+        self.h
+    }
+}
+
+/// Wendland C2 kernel (Wendland 1995), support 2h, 2D normalisation 7/(4 pi h^2):
+/// W = 7/(4 pi h^2) (1 - q/2)^4 (2q + 1), q = r/h.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WendlandC2 {
+    h: f64,
+    inv_h: f64,
+    norm: f64,
+}
+
+impl WendlandC2 {
+    pub fn new(h: f64) -> Self {
+        WendlandC2 {
+            h,
+            inv_h: 1.0 / h,
+            norm: 7.0 / (4.0 * PI * h * h),
+        }
+    }
+}
+
+impl Kernel for WendlandC2 {
+    #[inline(always)]
+    fn w(&self, r: f64) -> f64 {
+        let q = r * self.inv_h;
+        let t = (1.0 - 0.5 * q).max(0.0);
+        self.norm * t * t * t * t * (2.0 * q + 1.0)
+    }
+    #[inline(always)]
+    fn dw_dr(&self, r: f64) -> f64 {
+        r * self.grad_factor(r)
+    }
+    #[inline(always)]
+    fn grad_factor(&self, r: f64) -> f64 {
+        // dW/dq = -5 q (1 - q/2)^3, so (dW/dr)/r = -5 (1 - q/2)^3 / h^2.
+        let q = r * self.inv_h;
+        let t = (1.0 - 0.5 * q).max(0.0);
+        -5.0 * self.norm * t * t * t * self.inv_h * self.inv_h
+    }
+    fn support(&self) -> f64 {
+        2.0 * self.h
+    }
+    fn h(&self) -> f64 {
+        self.h
+    }
+}
+
+/// Cubic spline kernel (Monaghan & Lattanzio 1985), support 2h, 2D
+/// normalisation 10/(7 pi h^2): W = sigma (1 - 3/2 q^2 + 3/4 q^3) for q < 1,
+/// sigma (2 - q)^3 / 4 for 1 <= q < 2.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CubicSpline {
+    h: f64,
+    inv_h: f64,
+    norm: f64,
+}
+
+impl CubicSpline {
+    pub fn new(h: f64) -> Self {
+        CubicSpline {
+            h,
+            inv_h: 1.0 / h,
+            norm: 10.0 / (7.0 * PI * h * h),
+        }
+    }
+}
+
+impl Kernel for CubicSpline {
+    #[inline(always)]
+    fn w(&self, r: f64) -> f64 {
+        let q = r * self.inv_h;
+        let outer = (2.0 - q).max(0.0);
+        let inner = (1.0 - q).max(0.0);
+        // (2-q)^3/4 - (1-q)^3 equals 1 - 3/2 q^2 + 3/4 q^3 for q < 1.
+        self.norm * (0.25 * outer * outer * outer - inner * inner * inner)
+    }
+    #[inline(always)]
+    fn dw_dr(&self, r: f64) -> f64 {
+        r * self.grad_factor(r)
+    }
+    #[inline(always)]
+    fn grad_factor(&self, r: f64) -> f64 {
+        // dW/dq = -3/4 (2-q)^2 + 3 (1-q)^2 (each bracket clipped at 0), and
+        // for q < 1 this is -3q + 9/4 q^2, which vanishes like q at the centre.
+        let q = r * self.inv_h;
+        let outer = (2.0 - q).max(0.0);
+        let inner = (1.0 - q).max(0.0);
+        let dw_dq = -0.75 * outer * outer + 3.0 * inner * inner;
+        if q < 1e-12 {
+            // limit of (dW/dq)/q as q -> 0 is -3
+            return -3.0 * self.norm * self.inv_h * self.inv_h;
+        }
+        self.norm * dw_dq / q * self.inv_h * self.inv_h
+    }
+    fn support(&self) -> f64 {
+        2.0 * self.h
+    }
+    fn h(&self) -> f64 {
+        self.h
+    }
+}
+
+/// The kernel a scene chose, by name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum KernelKind {
+    Gaussian,
+    WendlandC2,
+    CubicSpline,
+}
+
+impl KernelKind {
+    /// The names scripts use.
+    pub const NAMES: [&'static str; 3] = ["gaussian", "wendland_c2", "cubic_spline"];
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "gaussian" => Some(KernelKind::Gaussian),
+            "wendland_c2" | "wendland" => Some(KernelKind::WendlandC2),
+            "cubic_spline" | "cubic" => Some(KernelKind::CubicSpline),
+            _ => None,
+        }
+    }
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            KernelKind::Gaussian => "gaussian",
+            KernelKind::WendlandC2 => "wendland_c2",
+            KernelKind::CubicSpline => "cubic_spline",
+        }
+    }
+
+    /// Support radius in units of h.
+    pub fn support_over_h(&self) -> f64 {
+        match self {
+            KernelKind::Gaussian => Gaussian::CUTOFF,
+            KernelKind::WendlandC2 | KernelKind::CubicSpline => 2.0,
+        }
+    }
+}
+
+impl KernelKind {
+    /// W(r) of this kernel at smoothing length h (outside hot loops).
+    pub fn w(&self, h: f64, r: f64) -> f64 {
+        match self {
+            KernelKind::Gaussian => Gaussian::new(h).w(r),
+            KernelKind::WendlandC2 => WendlandC2::new(h).w(r),
+            KernelKind::CubicSpline => CubicSpline::new(h).w(r),
+        }
+    }
+}

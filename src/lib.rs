@@ -1,0 +1,54 @@
+//! # splashdown
+//!
+//! Weakly compressible SPH (smoothed particle hydrodynamics) for
+//! free-surface flow, after Yang, Peng & Liu (2011), restated with
+//! equation numbers in `method.md`:
+//!
+//! - a scene is a Rhai script ([`scene`]) that declares its parameters,
+//!   the fluid, the tank and the blocks of water, the run control, the
+//!   probes and the reference data to compare with;
+//! - [`setup`] lays out the particles ([`particles`]): fluid on a lattice in
+//!   hydrostatic balance, walls as three layers of dynamic boundary
+//!   particles ([`boundary`]);
+//! - every step ([`simulation`]) rebuilds the cell grid ([`neighbours`]),
+//!   runs the passes of the [`pipeline`] (equation of state, continuity and
+//!   momentum from [`physics`], with a kernel from [`kernel`]), integrates
+//!   with the leapfrog ([`integrator`]) and checks the run's [`health`];
+//! - at output instants [`probe`] samples the series; at the end the
+//!   [`run`] job compares with the [`reference`] data and writes the
+//!   [`output`]s: `series.csv`, `summary.json`, plots and snapshots.
+//!
+//! Every pass is a gather in a fixed order, so results do not depend on the
+//! number of threads.
+
+pub mod boundary;
+pub mod dim;
+pub mod error;
+pub mod health;
+pub mod integrator;
+pub mod kernel;
+pub mod neighbours;
+pub mod output;
+pub mod particles;
+pub mod physics;
+pub mod pipeline;
+pub mod probe;
+pub mod reference;
+pub mod run;
+pub mod scene;
+pub mod setup;
+pub mod simulation;
+
+pub use error::{Error, InputError};
+pub use scene::Scene;
+
+/// Runs `f` on a rayon pool of `threads` threads (all cores when `None`).
+pub fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> T {
+    match rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+    {
+        Ok(pool) => pool.install(f),
+        Err(_) => f(),
+    }
+}

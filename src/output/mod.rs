@@ -1,0 +1,6 @@
+//! What a run writes: the series, the summary, plots and snapshots.
+
+pub mod plot;
+pub mod series;
+pub mod snapshot;
+pub mod summary;

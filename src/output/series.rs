@@ -1,0 +1,70 @@
+//! `series.csv`: one row per output instant, flushed as it is written so a
+//! run that stops early keeps every row so far.
+
+use crate::error::Error;
+use std::fs::File;
+use std::path::{Path, PathBuf};
+
+pub struct SeriesWriter {
+    path: PathBuf,
+    writer: csv::Writer<File>,
+    /// Every row written, for the end-of-run comparisons.
+    pub rows: Vec<Vec<f64>>,
+    pub columns: Vec<String>,
+}
+
+impl SeriesWriter {
+    pub fn create(path: &Path, columns: Vec<String>) -> Result<Self, Error> {
+        let file = File::create(path).map_err(|e| Error::io(path, e))?;
+        let mut writer = csv::Writer::from_writer(file);
+        writer
+            .write_record(&columns)
+            .map_err(|e| Error::Output(format!("{}: {e}", path.display())))?;
+        let mut s = SeriesWriter {
+            path: path.to_path_buf(),
+            writer,
+            rows: Vec::new(),
+            columns,
+        };
+        s.flush()?;
+        Ok(s)
+    }
+
+    /// Appends a row (full precision, so a re-read gives the same numbers).
+    pub fn write(&mut self, row: Vec<f64>) -> Result<(), Error> {
+        let record: Vec<String> = row.iter().map(|x| format!("{x:e}")).collect();
+        self.writer
+            .write_record(&record)
+            .map_err(|e| Error::Output(format!("{}: {e}", self.path.display())))?;
+        self.rows.push(row);
+        self.flush()
+    }
+
+    fn flush(&mut self) -> Result<(), Error> {
+        self.writer.flush().map_err(|e| Error::io(&self.path, e))
+    }
+
+    /// The (t, value) pairs of one column.
+    pub fn column(&self, name: &str) -> Option<Vec<(f64, f64)>> {
+        let i = self.columns.iter().position(|c| c == name)?;
+        Some(self.rows.iter().map(|r| (r[0], r[i])).collect())
+    }
+}
+
+/// Reads a `series.csv` back: its columns and rows.
+pub fn read(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), Error> {
+    let mut reader = csv::Reader::from_path(path)
+        .map_err(|e| Error::Output(format!("{}: {e}", path.display())))?;
+    let columns = reader
+        .headers()
+        .map_err(|e| Error::Output(format!("{}: {e}", path.display())))?
+        .iter()
+        .map(String::from)
+        .collect();
+    let mut rows = Vec::new();
+    for r in reader.records() {
+        let r = r.map_err(|e| Error::Output(format!("{}: {e}", path.display())))?;
+        rows.push(r.iter().map(|x| x.parse().unwrap_or(f64::NAN)).collect());
+    }
+    Ok((columns, rows))
+}

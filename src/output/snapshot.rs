@@ -1,0 +1,63 @@
+//! Particle snapshots: a CSV of every particle and a PNG of the flow
+//! coloured by pressure, at the instants a scene asks for.
+
+use crate::error::Error;
+use crate::output::plot;
+use crate::particles::Kind;
+use crate::scene::Scene;
+use crate::simulation::Simulation;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Writes `snapshot_t<time>.csv` and `.png` into `dir`; returns their paths.
+pub fn write(dir: &Path, scene: &Scene, sim: &Simulation) -> Result<Vec<PathBuf>, Error> {
+    let t = scene.run.time_origin + sim.t;
+    let stem = format!("snapshot_t{t:.4}");
+    let csv_path = dir.join(format!("{stem}.csv"));
+    let png_path = dir.join(format!("{stem}.png"));
+    let ps = &sim.particles;
+    let f = &scene.fluid;
+    let pressure = |i: usize| f.eos.pressure(ps.rho[i], f.rho0, f.c);
+
+    let mut out = String::from("id,kind,x,y,vx,vy,rho,p\n");
+    let mut order: Vec<usize> = (0..ps.len()).collect();
+    order.sort_by_key(|&i| ps.id[i]);
+    for &i in &order {
+        out.push_str(&format!(
+            "{},{},{:e},{:e},{:e},{:e},{:e},{:e}\n",
+            ps.id[i],
+            ps.kind[i].name(),
+            ps.pos[i].x,
+            ps.pos[i].y,
+            ps.vel[i].x,
+            ps.vel[i].y,
+            ps.rho[i],
+            pressure(i)
+        ));
+    }
+    let mut file = std::fs::File::create(&csv_path).map_err(|e| Error::io(&csv_path, e))?;
+    file.write_all(out.as_bytes())
+        .map_err(|e| Error::io(&csv_path, e))?;
+
+    let mut coloured = Vec::new();
+    let mut grey = Vec::new();
+    for i in 0..ps.len() {
+        let x = ps.pos[i];
+        match ps.kind[i] {
+            Kind::Fluid => coloured.push((x.x, x.y, pressure(i))),
+            _ => grey.push((x.x, x.y)),
+        }
+    }
+    plot::particle_snapshot(
+        &png_path,
+        &format!("{}   t = {t:.3} s", scene.name),
+        &coloured,
+        "pressure (Pa)",
+        None,
+        &grey,
+        &[],
+        scene.dx,
+    )
+    .map_err(|e| Error::Output(e.to_string()))?;
+    Ok(vec![csv_path, png_path])
+}

@@ -1,0 +1,76 @@
+//! `summary.json`: what a run was, how it ended, what it cost and how far
+//! it is from the reference data (interface.md).
+
+use crate::error::Error;
+use serde::Serialize;
+use std::path::Path;
+
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct Counts {
+    pub fluid: usize,
+    pub wall: usize,
+    pub body: usize,
+}
+
+/// One error of the run against one reference dataset.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct ErrorEntry {
+    /// The reference file's stem.
+    pub reference: String,
+    /// The series column compared.
+    pub quantity: String,
+    /// "rms" or "max_abs".
+    pub metric: String,
+    pub value: f64,
+    pub unit: String,
+    /// Reference points inside the run's time span.
+    pub points: usize,
+}
+
+/// Wall seconds per part of the step.
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct TimeSplit {
+    pub neighbours: f64,
+    pub forces: f64,
+    pub integrate: f64,
+    pub health: f64,
+    pub output: f64,
+}
+
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Summary {
+    pub scene: String,
+    /// "ok" or "unstable".
+    pub status: String,
+    pub reason: Option<String>,
+    pub steps: u64,
+    pub wall_seconds: f64,
+    pub simulated_seconds: f64,
+    pub particles: Counts,
+    pub particle_steps_per_second: f64,
+    pub terms: Vec<String>,
+    pub params: serde_json::Value,
+    pub errors: Vec<ErrorEntry>,
+    /// Reported time at the end of the run (s).
+    pub t_final: f64,
+    pub threads: usize,
+    pub kernel: String,
+    pub dx: f64,
+    pub h: f64,
+    pub sound_speed: f64,
+    /// The first step's stability limit and the smallest one seen (s).
+    pub dt_first: f64,
+    pub dt_min: f64,
+    /// Largest max |rho/rho0 - 1| over the output instants.
+    pub max_density_deviation: f64,
+    pub time_split_seconds: TimeSplit,
+    pub outputs: Vec<String>,
+}
+
+impl Summary {
+    pub fn write(&self, path: &Path) -> Result<(), Error> {
+        let text = serde_json::to_string_pretty(self)
+            .map_err(|e| Error::Output(format!("{}: {e}", path.display())))?;
+        std::fs::write(path, text + "\n").map_err(|e| Error::io(path, e))
+    }
+}

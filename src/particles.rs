@@ -1,0 +1,114 @@
+//! Particle storage: structure of arrays, one `Vec` per field.
+//!
+//! Every field of particle `i` lives at index `i` of each array. The arrays
+//! are reordered by grid cell at every neighbour rebuild (see
+//! `neighbours`), so `id` keeps each particle's identity across reorders.
+
+use crate::dim::Vector;
+
+/// What a particle is (method.md §3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+#[repr(u8)]
+pub enum Kind {
+    /// Moves with the flow.
+    Fluid = 0,
+    /// Dynamic boundary particle of a fixed wall: density by continuity,
+    /// pressure by the equation of state, position fixed, velocity zero.
+    Wall = 1,
+    /// Particle of a rigid body: moves with the body.
+    Body = 2,
+}
+
+impl Kind {
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Fluid => "fluid",
+            Kind::Wall => "wall",
+            Kind::Body => "body",
+        }
+    }
+}
+
+/// All particles of a run.
+#[derive(Clone, Debug, Default)]
+pub struct Particles {
+    /// Position (m).
+    pub pos: Vec<Vector>,
+    /// Velocity (m/s) at the current evaluation point of the integrator.
+    pub vel: Vec<Vector>,
+    /// Density (kg/m^3).
+    pub rho: Vec<f64>,
+    /// Pressure (Pa), from the equation of state.
+    pub p: Vec<f64>,
+    /// Mass per unit span (kg/m).
+    pub mass: Vec<f64>,
+    pub kind: Vec<Kind>,
+    /// Stable identity (the index at creation).
+    pub id: Vec<u32>,
+    /// Acceleration du/dt (m/s^2), the momentum equation's result.
+    pub acc: Vec<Vector>,
+    /// Density rate d rho/dt (kg/m^3/s), the continuity equation's result.
+    pub drho: Vec<f64>,
+    /// Half-step velocity of the leapfrog (m/s).
+    pub vel_half: Vec<Vector>,
+    /// Half-step density of the leapfrog (kg/m^3).
+    pub rho_half: Vec<f64>,
+}
+
+impl Particles {
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    /// Appends one particle at rest.
+    pub fn push(&mut self, kind: Kind, pos: Vector, rho: f64, mass: f64) {
+        let id = self.pos.len() as u32;
+        self.pos.push(pos);
+        self.vel.push(Vector::zeros());
+        self.rho.push(rho);
+        self.p.push(0.0);
+        self.mass.push(mass);
+        self.kind.push(kind);
+        self.id.push(id);
+        self.acc.push(Vector::zeros());
+        self.drho.push(0.0);
+        self.vel_half.push(Vector::zeros());
+        self.rho_half.push(rho);
+    }
+
+    /// How many particles of each kind: (fluid, wall, body).
+    pub fn count_by_kind(&self) -> (usize, usize, usize) {
+        let mut n = (0, 0, 0);
+        for k in &self.kind {
+            match k {
+                Kind::Fluid => n.0 += 1,
+                Kind::Wall => n.1 += 1,
+                Kind::Body => n.2 += 1,
+            }
+        }
+        n
+    }
+
+    /// Reorders every array so that new index `i` holds old particle `order[i]`.
+    pub fn permute(&mut self, order: &[u32]) {
+        fn apply<T: Copy>(v: &mut Vec<T>, order: &[u32]) {
+            let sorted: Vec<T> = order.iter().map(|&i| v[i as usize]).collect();
+            *v = sorted;
+        }
+        apply(&mut self.pos, order);
+        apply(&mut self.vel, order);
+        apply(&mut self.rho, order);
+        apply(&mut self.p, order);
+        apply(&mut self.mass, order);
+        apply(&mut self.kind, order);
+        apply(&mut self.id, order);
+        apply(&mut self.acc, order);
+        apply(&mut self.drho, order);
+        apply(&mut self.vel_half, order);
+        apply(&mut self.rho_half, order);
+    }
+}

@@ -1,0 +1,77 @@
+//! Observables sampled at output instants: one row of `series.csv`.
+
+use crate::dim::Vector;
+use crate::particles::Kind;
+use crate::scene::{Probe, Scene};
+use crate::simulation::Simulation;
+
+/// The columns every scene writes, before its probes'.
+pub const BASE_COLUMNS: [&str; 4] = ["t", "dt", "kinetic_energy", "max_density_deviation"];
+
+/// The header of `series.csv` for a scene.
+pub fn columns(scene: &Scene) -> Vec<String> {
+    scene.series_columns()
+}
+
+/// One row of `series.csv`, in the order of `columns`.
+pub fn sample(scene: &Scene, sim: &Simulation) -> Vec<f64> {
+    let ps = &sim.particles;
+    let t = scene.run.time_origin + sim.t;
+    let mut kinetic = 0.0;
+    for i in 0..ps.len() {
+        if ps.kind[i] == Kind::Fluid {
+            kinetic += 0.5 * ps.mass[i] * ps.vel[i].norm_squared();
+        }
+    }
+    let (dev, _) = crate::health::max_density_deviation(ps, scene.fluid.rho0);
+    let mut row = vec![t, sim.dt, kinetic, dev];
+    for p in &scene.probes {
+        row.push(measure(scene, sim, p));
+    }
+    row
+}
+
+fn measure(scene: &Scene, sim: &Simulation, probe: &Probe) -> f64 {
+    let ps = &sim.particles;
+    let half = 0.5 * scene.dx;
+    let fluid = || (0..ps.len()).filter(|&i| ps.kind[i] == Kind::Fluid);
+    match probe {
+        Probe::Front => fluid().map(|i| ps.pos[i].x + half).fold(0.0, f64::max),
+        Probe::ColumnHeight => fluid()
+            .filter(|&i| ps.pos[i].x < scene.dx)
+            .map(|i| ps.pos[i].y + half)
+            .fold(0.0, f64::max),
+        Probe::Pressure { x, y, .. } => pressure_at(scene, sim, Vector::new(*x, *y)),
+    }
+}
+
+/// Shepard-normalised SPH interpolation of the pressure over fluid particles:
+/// p(x) = sum_b V_b p_b W(x - x_b) / sum_b V_b W(x - x_b), V_b = m_b / rho_b,
+/// with p_b from the equation of state at the current density. A point with
+/// no fluid within the kernel's support is dry: gauge pressure 0.
+pub fn pressure_at(scene: &Scene, sim: &Simulation, x: Vector) -> f64 {
+    let ps = &sim.particles;
+    let (kernel, h) = (scene.kernel, scene.h());
+    let support = sim.pipeline.support();
+    let f = &scene.fluid;
+    let (mut num, mut den) = (0.0, 0.0);
+    for range in sim.grid.candidates_of_point(&x) {
+        for b in range {
+            if ps.kind[b] != Kind::Fluid {
+                continue;
+            }
+            let r = (x - ps.pos[b]).norm();
+            if r >= support {
+                continue;
+            }
+            let vw = ps.mass[b] / ps.rho[b] * kernel.w(h, r);
+            num += vw * f.eos.pressure(ps.rho[b], f.rho0, f.c);
+            den += vw;
+        }
+    }
+    if den > 0.0 {
+        num / den
+    } else {
+        0.0
+    }
+}

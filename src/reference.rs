@@ -1,0 +1,186 @@
+//! Reference data: loading the digitized experiments of `reference_data/`
+//! and measuring a run's distance from them.
+//!
+//! A reference file is a CSV whose first lines are `#` comments (the
+//! source), then a header, then numbers. A comparison maps the file's
+//! columns to the run's axes: t = t_scale T + t_offset, value = value_scale V.
+
+use crate::scene::Comparison;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A reference curve on the run's axes (SI).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reference {
+    /// The file stem, used as the dataset's name in reports.
+    pub name: String,
+    pub file: PathBuf,
+    /// (t, value) in SI units, in file order.
+    pub points: Vec<(f64, f64)>,
+    /// The same points on the file's own axes (T, V).
+    pub raw: Vec<(f64, f64)>,
+    /// The file's `#` lines (its source).
+    pub source: String,
+}
+
+/// Why a reference file could not be used.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReferenceError {
+    pub file: PathBuf,
+    pub line: Option<usize>,
+    pub message: String,
+}
+
+impl fmt::Display for ReferenceError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "reference file {}", self.file.display())?;
+        if let Some(l) = self.line {
+            write!(f, " line {l}")?;
+        }
+        write!(f, ": {}", self.message)
+    }
+}
+
+impl std::error::Error for ReferenceError {}
+
+/// Error of a run against one reference dataset.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Metrics {
+    /// Root mean square of run - reference over the points compared.
+    pub rms: f64,
+    /// Largest |run - reference|.
+    pub max_abs: f64,
+    /// How many reference points lay inside the run's time span.
+    pub points: usize,
+}
+
+impl Reference {
+    /// Loads the file a comparison names and maps it to the run's axes.
+    pub fn load(c: &Comparison) -> Result<Reference, ReferenceError> {
+        let err = |line: Option<usize>, message: String| ReferenceError {
+            file: c.file.clone(),
+            line,
+            message,
+        };
+        let text = std::fs::read_to_string(&c.file).map_err(|e| {
+            err(
+                None,
+                format!("cannot be read ({e}); the path is relative to the scene script's folder"),
+            )
+        })?;
+        let mut source = String::new();
+        let mut body_start = 0;
+        for (i, l) in text.lines().enumerate() {
+            if let Some(comment) = l.strip_prefix('#') {
+                source.push_str(comment.trim());
+                source.push('\n');
+            } else {
+                body_start = i;
+                break;
+            }
+        }
+        let body: String = text
+            .lines()
+            .skip(body_start)
+            .collect::<Vec<_>>()
+            .join("\n");
+        let mut reader = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .from_reader(body.as_bytes());
+        let headers = reader
+            .headers()
+            .map_err(|e| err(Some(body_start + 1), format!("bad header: {e}")))?
+            .clone();
+        let column = |name: &str| -> Result<usize, ReferenceError> {
+            headers.iter().position(|h| h == name).ok_or_else(|| {
+                err(
+                    Some(body_start + 1),
+                    format!(
+                        "has no column \"{name}\" (columns: {})",
+                        headers.iter().collect::<Vec<_>>().join(", ")
+                    ),
+                )
+            })
+        };
+        let (ti, vi) = (column(&c.t_column)?, column(&c.value_column)?);
+        let mut raw = Vec::new();
+        for (k, record) in reader.records().enumerate() {
+            let line = body_start + k + 2;
+            let record = record.map_err(|e| err(Some(line), e.to_string()))?;
+            let parse = |i: usize| -> Result<f64, ReferenceError> {
+                let s = record.get(i).unwrap_or("");
+                s.parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| err(Some(line), format!("\"{s}\" is not a number")))
+            };
+            raw.push((parse(ti)?, parse(vi)?));
+        }
+        if raw.is_empty() {
+            return Err(err(None, "holds no data rows".into()));
+        }
+        let points = raw
+            .iter()
+            .map(|&(t, v)| (c.t_scale * t + c.t_offset, c.value_scale * v))
+            .collect();
+        Ok(Reference {
+            name: stem(&c.file),
+            file: c.file.clone(),
+            points,
+            raw,
+            source,
+        })
+    }
+
+    /// The run's error against this reference: the run's series (t, value),
+    /// linearly interpolated at every reference time inside its span.
+    /// `None` when no reference point lies inside the run's span.
+    pub fn metrics(&self, run: &[(f64, f64)]) -> Option<Metrics> {
+        let finite: Vec<(f64, f64)> = run
+            .iter()
+            .copied()
+            .filter(|(t, v)| t.is_finite() && v.is_finite())
+            .collect();
+        let (first, last) = (finite.first()?.0, finite.last()?.0);
+        let mut sum2 = 0.0;
+        let mut max_abs: f64 = 0.0;
+        let mut n = 0;
+        for &(t, v) in &self.points {
+            if t < first || t > last {
+                continue;
+            }
+            let d = interpolate(&finite, t) - v;
+            sum2 += d * d;
+            max_abs = max_abs.max(d.abs());
+            n += 1;
+        }
+        (n > 0).then(|| Metrics {
+            rms: (sum2 / n as f64).sqrt(),
+            max_abs,
+            points: n,
+        })
+    }
+}
+
+/// Linear interpolation in a series sorted by t (clamped at its ends).
+pub fn interpolate(series: &[(f64, f64)], t: f64) -> f64 {
+    let i = series.partition_point(|p| p.0 < t);
+    if i == 0 {
+        return series[0].1;
+    }
+    if i >= series.len() {
+        return series[series.len() - 1].1;
+    }
+    let (t0, v0) = series[i - 1];
+    let (t1, v1) = series[i];
+    if t1 == t0 {
+        return v1;
+    }
+    v0 + (v1 - v0) * (t - t0) / (t1 - t0)
+}
+
+fn stem(p: &Path) -> String {
+    p.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}

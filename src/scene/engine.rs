@@ -1,0 +1,661 @@
+//! The scene language: a sandboxed Rhai engine whose registered functions
+//! fill a `Scene`.
+//!
+//! The engine has no file, network or module access of its own, and limits
+//! on operations, call depth and data sizes, so a script can describe a
+//! scene and nothing more. Every function records the script line it was
+//! called from, so later validation points at the line to change.
+
+use super::params::{Overrides, Param, ParamValue, Params};
+use super::{Block, Comparison, Fluid, HealthLimits, Line, Probe, RunControl, Scene, Tank};
+use crate::error::{nearest, InputError};
+use crate::kernel::KernelKind;
+use crate::physics::eos::Eos;
+use rhai::{Dynamic, Engine, EvalAltResult, NativeCallContext, Position};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+/// Every function the scene language registers (for suggestions and docs).
+pub const FUNCTIONS: [&str; 20] = [
+    "param",
+    "spacing",
+    "kernel",
+    "density",
+    "sound_speed",
+    "viscosity",
+    "gravity",
+    "eos",
+    "tank",
+    "fluid_block",
+    "run_until",
+    "time_origin",
+    "output_every",
+    "cfl",
+    "snapshots",
+    "probe",
+    "pressure_probe",
+    "compare",
+    "max_density_deviation",
+    "domain",
+];
+
+type RhaiResult<T> = Result<T, Box<EvalAltResult>>;
+
+/// Separates a message from its hint inside a Rhai runtime error.
+const HINT: &str = "\nhint: ";
+
+fn fail<T>(ctx: &NativeCallContext, msg: String) -> RhaiResult<T> {
+    Err(Box::new(EvalAltResult::ErrorRuntime(
+        msg.into(),
+        ctx.call_position(),
+    )))
+}
+
+fn line_of(ctx: &NativeCallContext) -> Line {
+    ctx.call_position().line().unwrap_or(0)
+}
+
+/// A finite number from an INT or FLOAT argument.
+fn num(ctx: &NativeCallContext, v: &Dynamic, func: &str, arg: &str) -> RhaiResult<f64> {
+    let x = if let Ok(x) = v.as_float() {
+        x
+    } else if let Ok(i) = v.as_int() {
+        i as f64
+    } else {
+        return fail(
+            ctx,
+            format!(
+                "{func}(): `{arg}` must be a number, not a {}",
+                v.type_name()
+            ),
+        );
+    };
+    if !x.is_finite() {
+        return fail(ctx, format!("{func}(): `{arg}` must be finite, got {x}"));
+    }
+    Ok(x)
+}
+
+fn positive(ctx: &NativeCallContext, v: &Dynamic, func: &str, arg: &str) -> RhaiResult<f64> {
+    let x = num(ctx, v, func, arg)?;
+    if x <= 0.0 {
+        return fail(
+            ctx,
+            format!("{func}(): `{arg}` must be positive, got {x}{HINT}give {func} a value above zero"),
+        );
+    }
+    Ok(x)
+}
+
+fn text(ctx: &NativeCallContext, v: &Dynamic, func: &str, arg: &str) -> RhaiResult<String> {
+    match v.clone().into_string() {
+        Ok(s) => Ok(s),
+        Err(t) => fail(ctx, format!("{func}(): `{arg}` must be a string, not a {t}")),
+    }
+}
+
+/// What the script has said so far.
+#[derive(Default)]
+struct Builder {
+    overrides: Overrides,
+    params: Vec<Param>,
+    dx: Option<(f64, Line)>,
+    kernel: Option<(KernelKind, f64)>,
+    fluid: Fluid,
+    tank: Option<Tank>,
+    blocks: Vec<Block>,
+    time_origin: f64,
+    t_end: Option<f64>,
+    output_every: Option<f64>,
+    cfl: Option<f64>,
+    snapshots: Vec<f64>,
+    probes: Vec<Probe>,
+    comparisons: Vec<Comparison>,
+    health: HealthLimits,
+}
+
+type Shared = Arc<Mutex<Builder>>;
+
+fn with<T>(b: &Shared, f: impl FnOnce(&mut Builder) -> T) -> T {
+    let mut guard = b.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    f(&mut guard)
+}
+
+fn to_dynamic(v: &ParamValue) -> Dynamic {
+    match v {
+        ParamValue::Float(x) => Dynamic::from_float(*x),
+        ParamValue::Int(x) => Dynamic::from_int(*x),
+        ParamValue::Bool(x) => Dynamic::from_bool(*x),
+        ParamValue::Text(x) => Dynamic::from(x.clone()),
+    }
+}
+
+fn from_dynamic(ctx: &NativeCallContext, name: &str, v: &Dynamic) -> RhaiResult<ParamValue> {
+    if let Ok(x) = v.as_float() {
+        Ok(ParamValue::Float(x))
+    } else if let Ok(x) = v.as_int() {
+        Ok(ParamValue::Int(x))
+    } else if let Ok(x) = v.as_bool() {
+        Ok(ParamValue::Bool(x))
+    } else if v.is_string() {
+        Ok(ParamValue::Text(v.clone().into_string().unwrap_or_default()))
+    } else {
+        fail(
+            ctx,
+            format!(
+                "param(\"{name}\", ...): the default must be a number, an integer, a boolean or a string, not a {}",
+                v.type_name()
+            ),
+        )
+    }
+}
+
+fn sandboxed_engine() -> Engine {
+    let mut engine = Engine::new();
+    engine.set_module_resolver(rhai::module_resolvers::DummyModuleResolver::new());
+    engine.disable_symbol("eval");
+    engine.set_max_operations(20_000_000);
+    engine.set_max_call_levels(64);
+    engine.set_max_expr_depths(64, 64);
+    engine.set_max_string_size(1 << 16);
+    engine.set_max_array_size(1 << 16);
+    engine.set_max_map_size(1 << 10);
+    engine.on_print(|s| eprintln!("{s}"));
+    engine.on_debug(|s, _, pos| eprintln!("{pos:?}: {s}"));
+    engine
+}
+
+fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
+    let s = b.clone();
+    engine.register_fn(
+        "param",
+        move |ctx: NativeCallContext, name: &str, default: Dynamic| -> RhaiResult<Dynamic> {
+            let default = from_dynamic(&ctx, name, &default)?;
+            let line = line_of(&ctx);
+            with(&s, |b| {
+                if let Some(p) = b.params.iter().find(|p| p.name == name) {
+                    return Ok(to_dynamic(&p.value));
+                }
+                let value = match b.overrides.get(name) {
+                    Some(raw) => default.parse_like(raw).or_else(|e| {
+                        fail(
+                            &ctx,
+                            format!(
+                                "--set {name}={raw}: {e}; param \"{name}\" takes a {} (default {default})",
+                                default.type_name()
+                            ),
+                        )
+                    })?,
+                    None => default.clone(),
+                };
+                b.params.push(Param {
+                    name: name.to_string(),
+                    default,
+                    value: value.clone(),
+                    line,
+                });
+                Ok(to_dynamic(&value))
+            })
+        },
+    );
+
+    let s = b.clone();
+    engine.register_fn("spacing", move |ctx: NativeCallContext, dx: Dynamic| -> RhaiResult<()> {
+        let dx = positive(&ctx, &dx, "spacing", "dx")?;
+        with(&s, |b| b.dx = Some((dx, line_of(&ctx))));
+        Ok(())
+    });
+
+    let s = b.clone();
+    let set_kernel = move |ctx: &NativeCallContext, name: &Dynamic, ratio: f64| -> RhaiResult<()> {
+        let name = text(ctx, name, "kernel", "name")?;
+        let Some(kind) = KernelKind::from_name(&name) else {
+            let near = nearest(&name, KernelKind::NAMES)
+                .map(|n| format!(" (did you mean \"{n}\"?)"))
+                .unwrap_or_default();
+            return fail(
+                ctx,
+                format!(
+                    "kernel(): unknown kernel \"{name}\"{near}; known: {}",
+                    KernelKind::NAMES.join(", ")
+                ),
+            );
+        };
+        if !(0.5..=4.0).contains(&ratio) {
+            return fail(
+                ctx,
+                format!("kernel(): h_over_dx = {ratio} is outside 0.5 ... 4{HINT}use h/dx between 1 and 2"),
+            );
+        }
+        with(&s, |b| b.kernel = Some((kind, ratio)));
+        Ok(())
+    };
+    let k1 = set_kernel.clone();
+    engine.register_fn("kernel", move |ctx: NativeCallContext, name: Dynamic| -> RhaiResult<()> {
+        k1(&ctx, &name, 1.2)
+    });
+    engine.register_fn(
+        "kernel",
+        move |ctx: NativeCallContext, name: Dynamic, ratio: Dynamic| -> RhaiResult<()> {
+            let ratio = num(&ctx, &ratio, "kernel", "h_over_dx")?;
+            set_kernel(&ctx, &name, ratio)
+        },
+    );
+
+    let s = b.clone();
+    engine.register_fn("density", move |ctx: NativeCallContext, rho0: Dynamic| -> RhaiResult<()> {
+        let rho0 = positive(&ctx, &rho0, "density", "rho0")?;
+        with(&s, |b| b.fluid.rho0 = rho0);
+        Ok(())
+    });
+    let s = b.clone();
+    engine.register_fn("sound_speed", move |ctx: NativeCallContext, c: Dynamic| -> RhaiResult<()> {
+        let c = positive(&ctx, &c, "sound_speed", "c")?;
+        with(&s, |b| b.fluid.c = c);
+        Ok(())
+    });
+    let s = b.clone();
+    engine.register_fn("viscosity", move |ctx: NativeCallContext, mu: Dynamic| -> RhaiResult<()> {
+        let mu = num(&ctx, &mu, "viscosity", "mu")?;
+        if mu < 0.0 {
+            return fail(&ctx, format!("viscosity(): mu must not be negative, got {mu}"));
+        }
+        with(&s, |b| b.fluid.mu = mu);
+        Ok(())
+    });
+    let s = b.clone();
+    engine.register_fn(
+        "gravity",
+        move |ctx: NativeCallContext, gx: Dynamic, gy: Dynamic| -> RhaiResult<()> {
+            let gx = num(&ctx, &gx, "gravity", "gx")?;
+            let gy = num(&ctx, &gy, "gravity", "gy")?;
+            with(&s, |b| b.fluid.gravity = [gx, gy]);
+            Ok(())
+        },
+    );
+    let s = b.clone();
+    engine.register_fn("eos", move |ctx: NativeCallContext, name: Dynamic| -> RhaiResult<()> {
+        let name = text(&ctx, &name, "eos", "name")?;
+        let Some(eos) = Eos::from_name(&name) else {
+            return fail(
+                &ctx,
+                format!("eos(): unknown equation of state \"{name}\"; known: {}", Eos::NAMES.join(", ")),
+            );
+        };
+        with(&s, |b| b.fluid.eos = eos);
+        Ok(())
+    });
+
+    let s = b.clone();
+    engine.register_fn(
+        "tank",
+        move |ctx: NativeCallContext, width: Dynamic, height: Dynamic| -> RhaiResult<()> {
+            let width = positive(&ctx, &width, "tank", "width")?;
+            let height = positive(&ctx, &height, "tank", "height")?;
+            let line = line_of(&ctx);
+            with(&s, |b| {
+                if b.tank.is_some() {
+                    return fail(&ctx, "tank(): a scene has one tank; this is the second".into());
+                }
+                b.tank = Some(Tank {
+                    width,
+                    height,
+                    line,
+                });
+                Ok(())
+            })
+        },
+    );
+
+    let s = b.clone();
+    let add_block = move |ctx: &NativeCallContext, c: [&Dynamic; 4], surface: Option<&Dynamic>| {
+        let f = "fluid_block";
+        let x0 = num(ctx, c[0], f, "x0")?;
+        let y0 = num(ctx, c[1], f, "y0")?;
+        let x1 = num(ctx, c[2], f, "x1")?;
+        let y1 = num(ctx, c[3], f, "y1")?;
+        if x1 <= x0 || y1 <= y0 {
+            return fail(
+                ctx,
+                format!("fluid_block(): the corners ({x0}, {y0}) and ({x1}, {y1}) do not span a rectangle{HINT}give x0 < x1 and y0 < y1"),
+            );
+        }
+        let surface = match surface {
+            Some(v) => num(ctx, v, f, "surface")?,
+            None => y1,
+        };
+        with(&s, |b| {
+            b.blocks.push(Block {
+                x0,
+                y0,
+                x1,
+                y1,
+                surface,
+                line: line_of(ctx),
+            })
+        });
+        Ok(())
+    };
+    let b4 = add_block.clone();
+    engine.register_fn(
+        "fluid_block",
+        move |ctx: NativeCallContext, x0: Dynamic, y0: Dynamic, x1: Dynamic, y1: Dynamic| -> RhaiResult<()> {
+            b4(&ctx, [&x0, &y0, &x1, &y1], None)
+        },
+    );
+    engine.register_fn(
+        "fluid_block",
+        move |ctx: NativeCallContext,
+              x0: Dynamic,
+              y0: Dynamic,
+              x1: Dynamic,
+              y1: Dynamic,
+              surface: Dynamic| -> RhaiResult<()> { add_block(&ctx, [&x0, &y0, &x1, &y1], Some(&surface)) },
+    );
+
+    let s = b.clone();
+    engine.register_fn("run_until", move |ctx: NativeCallContext, t: Dynamic| -> RhaiResult<()> {
+        let t = num(&ctx, &t, "run_until", "t_end")?;
+        with(&s, |b| b.t_end = Some(t));
+        Ok(())
+    });
+    let s = b.clone();
+    engine.register_fn("time_origin", move |ctx: NativeCallContext, t: Dynamic| -> RhaiResult<()> {
+        let t = num(&ctx, &t, "time_origin", "t0")?;
+        with(&s, |b| b.time_origin = t);
+        Ok(())
+    });
+    let s = b.clone();
+    engine.register_fn("output_every", move |ctx: NativeCallContext, dt: Dynamic| -> RhaiResult<()> {
+        let dt = positive(&ctx, &dt, "output_every", "interval")?;
+        with(&s, |b| b.output_every = Some(dt));
+        Ok(())
+    });
+    let s = b.clone();
+    engine.register_fn("cfl", move |ctx: NativeCallContext, n: Dynamic| -> RhaiResult<()> {
+        let n = positive(&ctx, &n, "cfl", "number")?;
+        with(&s, |b| b.cfl = Some(n));
+        Ok(())
+    });
+    let s = b.clone();
+    engine.register_fn(
+        "snapshots",
+        move |ctx: NativeCallContext, times: rhai::Array| -> RhaiResult<()> {
+            let mut ts = Vec::with_capacity(times.len());
+            for t in &times {
+                ts.push(num(&ctx, t, "snapshots", "time")?);
+            }
+            with(&s, |b| b.snapshots.extend(ts));
+            Ok(())
+        },
+    );
+
+    let s = b.clone();
+    engine.register_fn("probe", move |ctx: NativeCallContext, name: Dynamic| -> RhaiResult<()> {
+        let name = text(&ctx, &name, "probe", "name")?;
+        let probe = match name.as_str() {
+            "front" => Probe::Front,
+            "column_height" => Probe::ColumnHeight,
+            _ => {
+                let known = ["front", "column_height"];
+                let near = nearest(&name, known)
+                    .map(|n| format!(" (did you mean \"{n}\"?)"))
+                    .unwrap_or_default();
+                return fail(
+                    &ctx,
+                    format!(
+                        "probe(): unknown probe \"{name}\"{near}; known: {}{HINT}for a pressure at a point use pressure_probe(name, x, y)",
+                        known.join(", ")
+                    ),
+                );
+            }
+        };
+        with(&s, |b| b.probes.push(probe));
+        Ok(())
+    });
+    let s = b.clone();
+    engine.register_fn(
+        "pressure_probe",
+        move |ctx: NativeCallContext, name: Dynamic, x: Dynamic, y: Dynamic| -> RhaiResult<()> {
+            let name = text(&ctx, &name, "pressure_probe", "name")?;
+            let x = num(&ctx, &x, "pressure_probe", "x")?;
+            let y = num(&ctx, &y, "pressure_probe", "y")?;
+            with(&s, |b| b.probes.push(Probe::Pressure { name, x, y }));
+            Ok(())
+        },
+    );
+
+    let s = b.clone();
+    engine.register_fn("compare", move |ctx: NativeCallContext, spec: rhai::Map| -> RhaiResult<()> {
+        let c = comparison(&ctx, &spec, &dir)?;
+        with(&s, |b| b.comparisons.push(c));
+        Ok(())
+    });
+
+    let s = b.clone();
+    engine.register_fn(
+        "max_density_deviation",
+        move |ctx: NativeCallContext, limit: Dynamic| -> RhaiResult<()> {
+            let limit = positive(&ctx, &limit, "max_density_deviation", "limit")?;
+            with(&s, |b| b.health.max_density_deviation = limit);
+            Ok(())
+        },
+    );
+    let s = b.clone();
+    engine.register_fn(
+        "domain",
+        move |ctx: NativeCallContext, x0: Dynamic, y0: Dynamic, x1: Dynamic, y1: Dynamic| -> RhaiResult<()> {
+            let d = [
+                num(&ctx, &x0, "domain", "x0")?,
+                num(&ctx, &y0, "domain", "y0")?,
+                num(&ctx, &x1, "domain", "x1")?,
+                num(&ctx, &y1, "domain", "y1")?,
+            ];
+            if d[2] <= d[0] || d[3] <= d[1] {
+                return fail(&ctx, "domain(): give x0 < x1 and y0 < y1".into());
+            }
+            with(&s, |b| b.health.domain = Some(d));
+            Ok(())
+        },
+    );
+}
+
+/// The keys `compare(#{...})` takes.
+const COMPARE_KEYS: [&str; 9] = [
+    "quantity",
+    "file",
+    "t_column",
+    "t_scale",
+    "t_offset",
+    "value_column",
+    "value_scale",
+    "unit",
+    "axes",
+];
+
+fn comparison(ctx: &NativeCallContext, spec: &rhai::Map, dir: &Path) -> RhaiResult<Comparison> {
+    for key in spec.keys() {
+        if !COMPARE_KEYS.contains(&key.as_str()) {
+            let near = nearest(key, COMPARE_KEYS)
+                .map(|n| format!(" (did you mean `{n}`?)"))
+                .unwrap_or_default();
+            return fail(
+                ctx,
+                format!("compare(): unknown key `{key}`{near}; keys: {}", COMPARE_KEYS.join(", ")),
+            );
+        }
+    }
+    let need = |key: &str| -> RhaiResult<String> {
+        match spec.get(key) {
+            Some(v) => text(ctx, v, "compare", key),
+            None => fail(ctx, format!("compare(): the key `{key}` is missing")),
+        }
+    };
+    let number = |key: &str, default: f64| -> RhaiResult<f64> {
+        spec.get(key)
+            .map_or(Ok(default), |v| num(ctx, v, "compare", key))
+    };
+    let axes = match spec.get("axes") {
+        Some(v) => text(ctx, v, "compare", "axes")?,
+        None => "reference".into(),
+    };
+    if axes != "reference" && axes != "si" {
+        return fail(ctx, format!("compare(): axes must be \"reference\" or \"si\", not \"{axes}\""));
+    }
+    Ok(Comparison {
+        quantity: need("quantity")?,
+        file: dir.join(need("file")?),
+        t_column: need("t_column")?,
+        t_scale: number("t_scale", 1.0)?,
+        t_offset: number("t_offset", 0.0)?,
+        value_column: need("value_column")?,
+        value_scale: number("value_scale", 1.0)?,
+        unit: match spec.get("unit") {
+            Some(v) => text(ctx, v, "compare", "unit")?,
+            None => "m".into(),
+        },
+        plot_reference_axes: axes == "reference",
+        line: line_of(ctx),
+    })
+}
+
+/// Turns a Rhai error into an `InputError` at the innermost script position.
+fn script_error(file: &Path, err: &EvalAltResult) -> InputError {
+    let mut e = err;
+    let mut pos = e.position();
+    while let EvalAltResult::ErrorInFunctionCall(_, _, inner, p) = e {
+        if !p.is_none() {
+            pos = *p;
+        }
+        e = inner;
+        if !e.position().is_none() {
+            pos = e.position();
+        }
+    }
+    let (message, hint) = match e {
+        EvalAltResult::ErrorRuntime(msg, _) => {
+            let msg = msg.to_string();
+            match msg.split_once(HINT) {
+                Some((m, h)) => (m.to_string(), Some(h.to_string())),
+                None => (msg, None),
+            }
+        }
+        EvalAltResult::ErrorFunctionNotFound(sig, _) => {
+            let name = sig.split(' ').next().unwrap_or(sig);
+            let name = name.split('(').next().unwrap_or(name);
+            let hint = if FUNCTIONS.contains(&name) {
+                Some(format!(
+                    "{name} exists but not with these arguments ({sig}); see docs in the README"
+                ))
+            } else {
+                nearest(name, FUNCTIONS).map(|n| format!("did you mean `{n}`?"))
+            };
+            (format!("unknown function `{sig}`"), hint)
+        }
+        other => (strip_position(&other.to_string()), None),
+    };
+    let mut out = InputError::new(file, message).at(pos.line(), pos.position());
+    out.hint = hint;
+    out
+}
+
+fn strip_position(s: &str) -> String {
+    match s.rfind(" (line ") {
+        Some(i) => s[..i].to_string(),
+        None => s.to_string(),
+    }
+}
+
+/// Reads and runs a scene script with the `--set` overrides.
+pub fn load(path: &Path, overrides: &Overrides) -> Result<Scene, InputError> {
+    let source = std::fs::read_to_string(path).map_err(|e| {
+        InputError::new(path, format!("cannot read the scene script: {e}"))
+            .hint("check the path; scenes live in scenarios/")
+    })?;
+    load_source(&source, path, overrides)
+}
+
+/// Runs a scene script given as text; `path` names it in errors and anchors
+/// relative file names (reference data) to its folder.
+pub fn load_source(source: &str, path: &Path, overrides: &Overrides) -> Result<Scene, InputError> {
+    let dir = path
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default();
+    let builder: Shared = Arc::new(Mutex::new(Builder {
+        overrides: overrides.clone(),
+        ..Builder::default()
+    }));
+    let mut engine = sandboxed_engine();
+    register(&mut engine, &builder, dir);
+    let ast = engine.compile(source).map_err(|e| {
+        let pos: Position = e.position();
+        InputError::new(path, format!("syntax error: {}", strip_position(&e.to_string())))
+            .at(pos.line(), pos.position())
+    })?;
+    engine
+        .run_ast(&ast)
+        .map_err(|e| script_error(path, &e))?;
+    drop(engine);
+    let b = Arc::try_unwrap(builder)
+        .map(|m| m.into_inner().unwrap_or_else(|p| p.into_inner()))
+        .unwrap_or_else(|shared| std::mem::take(&mut *shared.lock().unwrap()));
+    finish(b, path)
+}
+
+fn finish(b: Builder, path: &Path) -> Result<Scene, InputError> {
+    let declared: Vec<&str> = b.params.iter().map(|p| p.name.as_str()).collect();
+    for name in b.overrides.keys() {
+        if !declared.contains(&name.as_str()) {
+            let near = nearest(name, declared.iter().copied())
+                .map(|n| format!("did you mean `{n}`? "))
+                .unwrap_or_default();
+            return Err(InputError::new(
+                path,
+                format!("--set {name}=...: the scene declares no parameter `{name}`"),
+            )
+            .hint(format!("{near}declared: {}", declared.join(", "))));
+        }
+    }
+    let Some((dx, _)) = b.dx else {
+        return Err(InputError::new(path, "the particle spacing is never set")
+            .hint("add spacing(dx), e.g. let dx = param(\"dx\", 0.01); spacing(dx);"));
+    };
+    let Some(t_end) = b.t_end else {
+        return Err(InputError::new(path, "the end time is never set")
+            .hint("add run_until(t_end), e.g. run_until(param(\"t_end\", 1.0));"));
+    };
+    let (kernel, h_over_dx) = b.kernel.unwrap_or((KernelKind::Gaussian, 1.2));
+    let name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "scene".into());
+    let duration = t_end - b.time_origin;
+    let scene = Scene {
+        name,
+        file: path.to_path_buf(),
+        params: Params(b.params),
+        dx,
+        kernel,
+        h_over_dx,
+        fluid: b.fluid,
+        tank: b.tank,
+        blocks: b.blocks,
+        run: RunControl {
+            time_origin: b.time_origin,
+            t_end,
+            output_every: b.output_every.unwrap_or(duration / 200.0),
+            cfl: b.cfl.unwrap_or(0.2),
+            snapshots: b.snapshots,
+        },
+        probes: b.probes,
+        comparisons: b.comparisons,
+        health: b.health,
+    };
+    scene.validate()?;
+    for c in &scene.comparisons {
+        crate::reference::Reference::load(c)
+            .map_err(|e| InputError::new(&scene.file, e.to_string()).line(c.line))?;
+    }
+    Ok(scene)
+}

@@ -1,0 +1,339 @@
+//! Scenes: the validated, plain-Rust description of one run.
+//!
+//! A scene script (Rhai, see `engine`) calls the functions of the scene
+//! language; they fill a `Scene`, which `Scene::validate` checks as a whole
+//! (a block inside its tank, a reference file that exists ...). After that
+//! the script is gone: nothing of Rhai runs while the simulation steps.
+
+pub mod engine;
+pub mod params;
+
+use crate::dim::Vector;
+use crate::error::InputError;
+use crate::kernel::KernelKind;
+use crate::physics::eos::Eos;
+use std::path::PathBuf;
+
+pub use engine::{load, load_source};
+pub use params::{ParamValue, Params};
+
+/// Where in the script a piece of the scene was declared (1-based line).
+pub type Line = usize;
+
+/// The fluid's physical and numerical constants.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Fluid {
+    /// Reference density rho0 (kg/m^3).
+    pub rho0: f64,
+    /// Numerical sound speed c (m/s).
+    pub c: f64,
+    /// Dynamic viscosity mu (Pa s).
+    pub mu: f64,
+    /// Gravity (m/s^2).
+    pub gravity: [f64; 2],
+    pub eos: Eos,
+}
+
+impl Default for Fluid {
+    fn default() -> Self {
+        Fluid {
+            rho0: 1000.0,
+            c: 0.0,
+            mu: 1.0e-3,
+            gravity: [0.0, -9.81],
+            eos: Eos::Linear,
+        }
+    }
+}
+
+impl Fluid {
+    pub fn gravity(&self) -> Vector {
+        Vector::new(self.gravity[0], self.gravity[1])
+    }
+}
+
+/// A tank: a floor and two side walls of dynamic boundary particles around
+/// the box [0, width] x [0, height] (open at the top).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tank {
+    pub width: f64,
+    pub height: f64,
+    pub line: Line,
+}
+
+/// A rectangle of fluid [x0, x1] x [y0, y1], filled on a square lattice of
+/// spacing dx (particles at cell centres) and set in hydrostatic balance
+/// below the level `surface` (m).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Block {
+    pub x0: f64,
+    pub y0: f64,
+    pub x1: f64,
+    pub y1: f64,
+    pub surface: f64,
+    pub line: Line,
+}
+
+/// A quantity sampled at output instants into `series.csv`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Probe {
+    /// Surge front (m): the largest x reached by the fluid (the leading
+    /// particle's centre plus dx/2), measured from the tank's back wall at x = 0.
+    Front,
+    /// Water height at the back wall (m): the top of the highest fluid
+    /// particle within one dx of x = 0 (its centre plus dx/2).
+    ColumnHeight,
+    /// Pressure (Pa) at a point, the Shepard-normalised SPH interpolation
+    /// over fluid particles.
+    Pressure { name: String, x: f64, y: f64 },
+}
+
+impl Probe {
+    /// The series column the probe writes.
+    pub fn column(&self) -> &str {
+        match self {
+            Probe::Front => "front",
+            Probe::ColumnHeight => "column_height",
+            Probe::Pressure { name, .. } => name,
+        }
+    }
+}
+
+/// A reference dataset to compare a series column with.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Comparison {
+    /// The series column compared (a probe's column).
+    pub quantity: String,
+    /// The reference CSV file (resolved against the script's folder).
+    pub file: PathBuf,
+    /// The file's time column and how it maps to the reported time axis:
+    /// t = t_scale * T + t_offset (s).
+    pub t_column: String,
+    pub t_scale: f64,
+    pub t_offset: f64,
+    /// The file's value column and its scale: value = value_scale * V.
+    pub value_column: String,
+    pub value_scale: f64,
+    /// Unit of the compared quantity (for the error report).
+    pub unit: String,
+    /// Plot on the file's own (scaled) axes rather than in SI units.
+    pub plot_reference_axes: bool,
+    pub line: Line,
+}
+
+/// Run control: the reported time axis, the end and the output cadence.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunControl {
+    /// Reported time at the start of the simulation (s).
+    pub time_origin: f64,
+    /// Reported time at which the run ends (s).
+    pub t_end: f64,
+    /// Interval between rows of `series.csv` (s).
+    pub output_every: f64,
+    /// Courant number of the time-step limits.
+    pub cfl: f64,
+    /// Reported times of particle snapshots (s).
+    pub snapshots: Vec<f64>,
+}
+
+/// What makes a run unhealthy (method.md §1: density varies by less than 1 %
+/// in a healthy weakly compressible run; the default limit is looser, a
+/// sign of breakdown rather than of inaccuracy).
+#[derive(Clone, Debug, PartialEq)]
+pub struct HealthLimits {
+    /// Stop when max |rho/rho0 - 1| over fluid particles exceeds this.
+    pub max_density_deviation: f64,
+    /// Stop when dt falls below this (s); `None` means 1e-6 of the first dt.
+    pub min_dt: Option<f64>,
+    /// Particles outside this box [x0, y0, x1, y1] have escaped; `None`
+    /// means the tank widened by its own size on every side.
+    pub domain: Option<[f64; 4]>,
+}
+
+impl Default for HealthLimits {
+    fn default() -> Self {
+        HealthLimits {
+            max_density_deviation: 0.1,
+            min_dt: None,
+            domain: None,
+        }
+    }
+}
+
+/// A validated scene.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// The script's file stem.
+    pub name: String,
+    /// The script file.
+    pub file: PathBuf,
+    /// Every declared parameter with the value used.
+    pub params: Params,
+    /// Initial particle spacing dx (m).
+    pub dx: f64,
+    pub kernel: KernelKind,
+    /// Smoothing length over spacing, h/dx.
+    pub h_over_dx: f64,
+    pub fluid: Fluid,
+    pub tank: Option<Tank>,
+    pub blocks: Vec<Block>,
+    pub run: RunControl,
+    pub probes: Vec<Probe>,
+    pub comparisons: Vec<Comparison>,
+    pub health: HealthLimits,
+}
+
+/// The largest particle count a scene may ask for (about 6 GB of state).
+pub const MAX_PARTICLES: usize = 20_000_000;
+
+impl Scene {
+    /// The smoothing length h (m).
+    pub fn h(&self) -> f64 {
+        self.h_over_dx * self.dx
+    }
+
+    /// The box outside which a particle has escaped: [x0, y0, x1, y1].
+    pub fn domain(&self) -> [f64; 4] {
+        if let Some(d) = self.health.domain {
+            return d;
+        }
+        match &self.tank {
+            Some(t) => [-t.width, -t.height, 2.0 * t.width, 2.0 * t.height],
+            None => {
+                let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+                for b in &self.blocks {
+                    x0 = x0.min(b.x0);
+                    y0 = y0.min(b.y0);
+                    x1 = x1.max(b.x1);
+                    y1 = y1.max(b.y1);
+                }
+                let (w, h) = (x1 - x0, y1 - y0);
+                [x0 - w, y0 - h, x1 + w, y1 + h]
+            }
+        }
+    }
+
+    /// Simulated duration (s): the reported span from the origin to t_end.
+    pub fn duration(&self) -> f64 {
+        self.run.t_end - self.run.time_origin
+    }
+
+    /// The series columns that reference data may be compared with.
+    pub fn series_columns(&self) -> Vec<String> {
+        let mut cols: Vec<String> = ["t", "dt", "kinetic_energy", "max_density_deviation"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        cols.extend(self.probes.iter().map(|p| p.column().to_string()));
+        cols
+    }
+
+    /// Estimated particle count (fluid, wall) before anything is allocated.
+    pub fn estimate_particles(&self) -> (f64, f64) {
+        let dx = self.dx;
+        let fluid: f64 = self
+            .blocks
+            .iter()
+            .map(|b| ((b.x1 - b.x0) / dx).max(0.0).ceil() * ((b.y1 - b.y0) / dx).max(0.0).ceil())
+            .sum();
+        let wall = self.tank.as_ref().map_or(0.0, |t| {
+            let layers = crate::boundary::LAYERS as f64;
+            layers * ((t.width / dx).ceil() + 2.0 * (t.height / dx).ceil() + 2.0 * layers)
+        });
+        (fluid, wall)
+    }
+
+    /// Checks the scene as a whole; every error names the script line to change.
+    pub fn validate(&self) -> Result<(), InputError> {
+        let err = |line: Line, msg: String| InputError::new(&self.file, msg).line(line);
+        let fail = |msg: &str, hint: &str| InputError::new(&self.file, msg).hint(hint);
+        if self.blocks.is_empty() {
+            return Err(fail(
+                "the scene has no fluid",
+                "add fluid_block(x0, y0, x1, y1) to the script",
+            ));
+        }
+        if let Some(t) = &self.tank {
+            let eps = 1e-9 * (t.width + t.height);
+            for b in &self.blocks {
+                if b.x0 < -eps || b.y0 < -eps || b.x1 > t.width + eps || b.y1 > t.height + eps {
+                    return Err(err(
+                        b.line,
+                        format!(
+                            "fluid_block [{}, {}] x [{}, {}] is not inside the tank [0, {}] x [0, {}]",
+                            b.x0, b.x1, b.y0, b.y1, t.width, t.height
+                        ),
+                    )
+                    .hint("move the block inside the tank or enlarge the tank"));
+                }
+            }
+        }
+        for b in &self.blocks {
+            if b.x1 - b.x0 < self.dx || b.y1 - b.y0 < self.dx {
+                return Err(err(
+                    b.line,
+                    format!(
+                        "fluid_block is thinner than one particle spacing (dx = {} m)",
+                        self.dx
+                    ),
+                )
+                .hint("make the block larger or dx smaller"));
+            }
+        }
+        let (fluid, wall) = self.estimate_particles();
+        if fluid + wall > MAX_PARTICLES as f64 {
+            return Err(fail(
+                &format!(
+                    "the scene would need about {:.3e} particles ({:.1} GB), more than the limit of {:.0e}",
+                    fluid + wall,
+                    (fluid + wall) * 300.0 / 1e9,
+                    MAX_PARTICLES as f64
+                ),
+                "increase dx or shrink the tank",
+            ));
+        }
+        if self.fluid.c <= 0.0 {
+            return Err(fail(
+                "the sound speed is not set",
+                "add sound_speed(C) with C at least ten times the largest flow speed (method.md eq. 8)",
+            ));
+        }
+        for (i, &t) in self.run.snapshots.iter().enumerate() {
+            if !(t >= self.run.time_origin && t <= self.run.t_end) {
+                return Err(fail(
+                    &format!(
+                        "snapshot {} at t = {t} s lies outside the run [{}, {}] s",
+                        i + 1,
+                        self.run.time_origin,
+                        self.run.t_end
+                    ),
+                    "list snapshot times between the time origin and t_end",
+                ));
+            }
+        }
+        if self.duration() <= 0.0 {
+            return Err(fail(
+                &format!(
+                    "t_end = {} s is not after the time origin {} s",
+                    self.run.t_end, self.run.time_origin
+                ),
+                "set t_end later than the start of the run",
+            ));
+        }
+        let columns = self.series_columns();
+        for c in &self.comparisons {
+            if !columns.contains(&c.quantity) {
+                return Err(err(
+                    c.line,
+                    format!(
+                        "compare(): the run has no series column \"{}\" (it has: {})",
+                        c.quantity,
+                        columns.join(", ")
+                    ),
+                )
+                .hint("add the probe that writes it, e.g. probe(\"front\")"));
+            }
+        }
+        Ok(())
+    }
+}

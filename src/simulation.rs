@@ -1,0 +1,198 @@
+//! One simulation: the particles, the pipeline of passes, the clock, and
+//! the step that advances them (neighbours -> passes -> integration -> health).
+
+use crate::health::{self, Unstable};
+use crate::integrator::{self, StepLimits};
+use crate::neighbours::Grid;
+use crate::particles::Particles;
+use crate::pipeline::Pipeline;
+use crate::scene::Scene;
+use crate::setup;
+use std::time::{Duration, Instant};
+
+/// Wall time spent in each part of the step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timings {
+    pub neighbours: Duration,
+    pub forces: Duration,
+    pub integrate: Duration,
+    pub health: Duration,
+}
+
+/// The state of a run and what advances it.
+pub struct Simulation {
+    pub particles: Particles,
+    pub grid: Grid,
+    pub pipeline: Pipeline,
+    /// Simulated time since the start (s).
+    pub t: f64,
+    pub steps: u64,
+    /// The stability limit on the next step (s).
+    pub dt_limit: f64,
+    /// The step last taken (s).
+    pub dt: f64,
+    /// The smallest stability limit seen (s).
+    pub dt_min: f64,
+    /// The stability limit of the first step (s).
+    pub dt_first: f64,
+    pub limits: StepLimits,
+    pub domain: [f64; 4],
+    pub max_density_deviation_limit: f64,
+    pub min_dt: f64,
+    pub timings: Timings,
+}
+
+impl Simulation {
+    /// Sets up the particles of a validated scene and evaluates the rates
+    /// of the initial state.
+    pub fn new(scene: &Scene) -> Result<Self, Unstable> {
+        let particles = setup::particles(scene);
+        let pipeline = Pipeline::new(scene);
+        let limits = StepLimits {
+            cfl: scene.run.cfl,
+            h: scene.h(),
+            c: scene.fluid.c,
+            nu: scene.fluid.mu / scene.fluid.rho0,
+        };
+        let mut sim = Simulation {
+            particles,
+            grid: Grid::default(),
+            pipeline,
+            t: 0.0,
+            steps: 0,
+            dt_limit: 0.0,
+            dt: 0.0,
+            dt_min: f64::INFINITY,
+            dt_first: 0.0,
+            limits,
+            domain: scene.domain(),
+            max_density_deviation_limit: scene.health.max_density_deviation,
+            min_dt: 0.0,
+            timings: Timings::default(),
+        };
+        sim.check_positions()?;
+        sim.evaluate();
+        sim.check_state()?;
+        sim.dt_first = sim.dt_limit;
+        sim.min_dt = scene.health.min_dt.unwrap_or(1e-6 * sim.dt_first);
+        Ok(sim)
+    }
+
+    /// Rebuilds the neighbour grid on the current positions (reordering the
+    /// particles by cell) and evaluates every pass of the pipeline.
+    fn evaluate(&mut self) {
+        let t0 = Instant::now();
+        let (grid, order) = Grid::build(&self.particles.pos, self.pipeline.support());
+        self.particles.permute(&order);
+        self.grid = grid;
+        let t1 = Instant::now();
+        self.pipeline.evaluate(&mut self.particles, &self.grid);
+        self.timings.neighbours += t1 - t0;
+        self.timings.forces += t1.elapsed();
+    }
+
+    /// Advances by one step of at most `dt_max` (s), the stability limit
+    /// permitting; returns the step taken.
+    pub fn step(&mut self, dt_max: f64) -> Result<f64, Unstable> {
+        let dt = self.dt_limit.min(dt_max);
+        let t0 = Instant::now();
+        integrator::kick_drift(&mut self.particles, dt);
+        self.timings.integrate += t0.elapsed();
+        self.t += dt;
+        self.steps += 1;
+        self.dt = dt;
+        self.check_positions()?;
+        self.evaluate();
+        let t1 = Instant::now();
+        integrator::kick(&mut self.particles, dt);
+        self.timings.integrate += t1.elapsed();
+        self.check_state()?;
+        Ok(dt)
+    }
+
+    fn when(&self) -> String {
+        format!("t = {:.6} s after the start (step {})", self.t, self.steps)
+    }
+
+    /// Before a grid rebuild: every position finite and inside the domain.
+    fn check_positions(&mut self) -> Result<(), Unstable> {
+        let t0 = Instant::now();
+        let ps = &self.particles;
+        let result = if let Some(i) = health::first_non_finite(ps) {
+            Err(Unstable {
+                reason: format!(
+                    "non-finite state of {} at {}",
+                    health::describe(ps, i),
+                    self.when()
+                ),
+            })
+        } else if let Some(i) = health::first_escaped(ps, &self.domain) {
+            let d = self.domain;
+            Err(Unstable {
+                reason: format!(
+                    "{} left the domain [{}, {}] x [{}, {}] m at {}",
+                    health::describe(ps, i),
+                    d[0],
+                    d[2],
+                    d[1],
+                    d[3],
+                    self.when()
+                ),
+            })
+        } else {
+            Ok(())
+        };
+        self.timings.health += t0.elapsed();
+        result
+    }
+
+    /// After a step: finite state, density deviation within bounds, and a
+    /// time step that has not collapsed. Sets the next step's limit.
+    fn check_state(&mut self) -> Result<(), Unstable> {
+        let t0 = Instant::now();
+        let result = self.check_state_inner();
+        self.timings.health += t0.elapsed();
+        result
+    }
+
+    fn check_state_inner(&mut self) -> Result<(), Unstable> {
+        let ps = &self.particles;
+        if let Some(i) = health::first_non_finite(ps) {
+            return Err(Unstable {
+                reason: format!(
+                    "non-finite state of {} at {}",
+                    health::describe(ps, i),
+                    self.when()
+                ),
+            });
+        }
+        let (dev, at) = health::max_density_deviation(ps, self.pipeline.rho0);
+        if dev > self.max_density_deviation_limit {
+            let at = at.map(|i| health::describe(ps, i)).unwrap_or_default();
+            return Err(Unstable {
+                reason: format!(
+                    "density deviation {:.4} exceeds the limit {} at {at}, {} (the sound speed may be too low for the flow)",
+                    dev,
+                    self.max_density_deviation_limit,
+                    self.when()
+                ),
+            });
+        }
+        let (u_max, a_max) = integrator::extremes(ps);
+        self.dt_limit = self.limits.dt(u_max, a_max);
+        self.dt_min = self.dt_min.min(self.dt_limit);
+        if self.steps > 0 && self.dt_limit < self.min_dt {
+            return Err(Unstable {
+                reason: format!(
+                    "time step collapsed to {:.3e} s (floor {:.3e} s; largest speed {:.3e} m/s, acceleration {:.3e} m/s^2) at {}",
+                    self.dt_limit,
+                    self.min_dt,
+                    u_max,
+                    a_max,
+                    self.when()
+                ),
+            });
+        }
+        Ok(())
+    }
+}
