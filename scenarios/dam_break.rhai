@@ -5,7 +5,7 @@
 
 let a = param("column_width", 0.05715);     // m (2.25 in, the experiment's larger column)
 let dx = param("dx", a / 40.0);             // m, initial particle spacing
-let t_end = param("t_end", 0.25);           // s; the front passes 4a near T = 3.3 (t = 0.18 s)
+let t_end = param("t_end", 0.2);            // s; T = 3.7: the front is past 4a, not yet at the far wall
 let g = 9.81;
 
 spacing(dx);

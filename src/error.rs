@@ -70,7 +70,10 @@ pub enum Error {
     /// Bad input (exit status 2).
     Input(InputError),
     /// An output file could not be written (a bug or a full disk).
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     /// Any other failure to produce an output (a bug).
     Output(String),
 }

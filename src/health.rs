@@ -23,23 +23,29 @@ impl std::fmt::Display for Unstable {
 
 /// The first particle (lowest index) whose state is not finite.
 pub fn first_non_finite(ps: &Particles) -> Option<usize> {
-    (0..ps.len()).into_par_iter().with_min_len(1024).find_first(|&i| {
-        !(ps.pos[i].iter().all(|x| x.is_finite())
-            && ps.vel[i].iter().all(|x| x.is_finite())
-            && ps.acc[i].iter().all(|x| x.is_finite())
-            && ps.rho[i].is_finite()
-            && ps.drho[i].is_finite()
-            && ps.rho[i] > 0.0)
-    })
+    (0..ps.len())
+        .into_par_iter()
+        .with_min_len(1024)
+        .find_first(|&i| {
+            !(ps.pos[i].iter().all(|x| x.is_finite())
+                && ps.vel[i].iter().all(|x| x.is_finite())
+                && ps.acc[i].iter().all(|x| x.is_finite())
+                && ps.rho[i].is_finite()
+                && ps.drho[i].is_finite()
+                && ps.rho[i] > 0.0)
+        })
 }
 
 /// The first moving particle outside the box [x0, y0, x1, y1].
 pub fn first_escaped(ps: &Particles, domain: &[f64; 4]) -> Option<usize> {
-    (0..ps.len()).into_par_iter().with_min_len(1024).find_first(|&i| {
-        let x = ps.pos[i];
-        ps.kind[i] != Kind::Wall
-            && !(x.x >= domain[0] && x.x <= domain[2] && x.y >= domain[1] && x.y <= domain[3])
-    })
+    (0..ps.len())
+        .into_par_iter()
+        .with_min_len(1024)
+        .find_first(|&i| {
+            let x = ps.pos[i];
+            ps.kind[i] != Kind::Wall
+                && !(x.x >= domain[0] && x.x <= domain[2] && x.y >= domain[1] && x.y <= domain[3])
+        })
 }
 
 /// max |rho/rho0 - 1| over fluid particles, and the particle where it is

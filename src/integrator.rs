@@ -1,12 +1,21 @@
-//! Time integration: the seed's leapfrog, with the usual time-step limits.
+//! Time integration: the seed's leapfrog, in the form that keeps it stable.
 //!
-//! Leapfrog in kick-drift-kick form (velocity Verlet), one evaluation of
-//! the right-hand side per step:
-//!   u^{n+1/2}   = u^n + dt/2 a^n,          rho^{n+1/2} = rho^n + dt/2 (drho/dt)^n
-//!   x^{n+1}     = x^n + dt u^{n+1/2}
-//!   evaluate a^{n+1}, (drho/dt)^{n+1} at x^{n+1} with the predicted
-//!               u* = u^{n+1/2} + dt/2 a^n and rho* = rho^{n+1/2} + dt/2 (drho/dt)^n
-//!   u^{n+1}     = u^{n+1/2} + dt/2 a^{n+1}, rho^{n+1} = rho^{n+1/2} + dt/2 (drho/dt)^{n+1}
+//! Leapfrog in kick-drift-kick form (Stormer-Verlet), with the density
+//! drifted together with the positions, at the half-step velocity:
+//!   u^{n+1/2}   = u^n + dt/2 a^n                                  (kick)
+//!   x^{n+1/2}   = x^n + dt/2 u^{n+1/2}                            (half drift)
+//!   rho^{n+1}   = rho^n + dt (drho/dt)(x^{n+1/2}, u^{n+1/2})      (continuity, eq. 6)
+//!   x^{n+1}     = x^{n+1/2} + dt/2 u^{n+1/2}                      (half drift)
+//!   u^{n+1}     = u^{n+1/2} + dt/2 a(x^{n+1}, rho^{n+1}, u^{n+1/2}) (kick; momentum, eq. 7)
+//! The acoustic exchange between density and velocity is then a
+//! symplectic Verlet step, neutrally stable for dt below the CFL limit.
+//! The common single-evaluation variant, which evaluates both rates at
+//! predicted end-of-step values (Liu & Liu's SPH leapfrog), behaves as
+//! Heun's method on that exchange and amplifies sound waves by a factor
+//! 1 + (omega dt)^4 / 8 per step: with physical viscosity alone (the
+//! seed's mu = 1e-3 Pa s) still water in a tank then starts sloshing
+//! within seconds. This form costs one extra neighbour sweep (the
+//! continuity pass) and no extra grid rebuild (see `Simulation::step`).
 //! Wall particles keep x and u (= 0) and evolve only their density.
 //!
 //! Time-step limits (Monaghan 1992; Morris et al. 1997), all scaled by the
@@ -20,43 +29,59 @@ use rayon::prelude::*;
 
 const CHUNK: usize = 1024;
 
-/// The first kick and the drift, and the prediction of u and rho at the
-/// end of the step for the next evaluation.
-pub fn kick_drift(ps: &mut Particles, dt: f64) {
+/// Kick: u^{n+1/2} = u^n + dt/2 a^n for fluid particles; returns the
+/// largest half-step speed.
+pub fn first_kick(ps: &mut Particles, dt: f64) -> f64 {
     let half = 0.5 * dt;
-    ps.pos
+    ps.vel_half
         .par_iter_mut()
-        .zip(ps.vel.par_iter_mut())
-        .zip(ps.vel_half.par_iter_mut())
-        .zip(ps.rho.par_iter_mut())
-        .zip(ps.rho_half.par_iter_mut())
-        .zip(ps.acc.par_iter().zip(ps.drho.par_iter()))
+        .zip(ps.vel.par_iter())
+        .zip(ps.acc.par_iter())
         .zip(ps.kind.par_iter())
         .with_min_len(CHUNK)
-        .for_each(|((((((x, u), uh), rho), rh), (a, dr)), kind)| {
-            *rh = *rho + half * dr;
-            *rho = *rh + half * dr;
+        .map(|(((uh, u), a), kind)| {
             if *kind == Kind::Fluid {
-                *uh = *u + a * half;
-                *x += *uh * dt;
-                *u = *uh + a * half;
+                *uh = u + a * half;
+            }
+            uh.norm_squared()
+        })
+        .reduce(|| 0.0, f64::max)
+        .sqrt()
+}
+
+/// Drift: x += tau u^{n+1/2} for fluid particles.
+pub fn drift(ps: &mut Particles, tau: f64) {
+    ps.pos
+        .par_iter_mut()
+        .zip(ps.vel_half.par_iter())
+        .zip(ps.kind.par_iter())
+        .with_min_len(CHUNK)
+        .for_each(|((x, uh), kind)| {
+            if *kind == Kind::Fluid {
+                *x += uh * tau;
             }
         });
 }
 
-/// The second kick, with the rates just evaluated at the end of the step.
-pub fn kick(ps: &mut Particles, dt: f64) {
+/// Density update: rho^{n+1} = rho^n + dt drho/dt, for every particle.
+pub fn advance_density(ps: &mut Particles, dt: f64) {
+    ps.rho
+        .par_iter_mut()
+        .zip(ps.drho.par_iter())
+        .with_min_len(CHUNK)
+        .for_each(|(rho, dr)| *rho += dt * dr);
+}
+
+/// Kick: u^{n+1} = u^{n+1/2} + dt/2 a^{n+1} for fluid particles.
+pub fn second_kick(ps: &mut Particles, dt: f64) {
     let half = 0.5 * dt;
     ps.vel
         .par_iter_mut()
         .zip(ps.vel_half.par_iter())
-        .zip(ps.rho.par_iter_mut())
-        .zip(ps.rho_half.par_iter())
-        .zip(ps.acc.par_iter().zip(ps.drho.par_iter()))
+        .zip(ps.acc.par_iter())
         .zip(ps.kind.par_iter())
         .with_min_len(CHUNK)
-        .for_each(|(((((u, uh), rho), rh), (a, dr)), kind)| {
-            *rho = rh + half * dr;
+        .for_each(|(((u, uh), a), kind)| {
             if *kind == Kind::Fluid {
                 *u = uh + a * half;
             }

@@ -18,6 +18,12 @@ pub trait Kernel: Copy + Send + Sync {
     fn h(&self) -> f64;
     /// (dW/dr) / r, finite at r = 0: the factor that turns r_ab into grad_a W_ab.
     fn grad_factor(&self, r: f64) -> f64;
+    /// The same factor from r^2 (the hot loops have r^2; a kernel that
+    /// needs no square root, like the Gaussian, overrides this).
+    #[inline(always)]
+    fn grad_factor_sq(&self, r2: f64) -> f64 {
+        self.grad_factor(r2.sqrt())
+    }
 }
 
 /// The seed's Gaussian kernel (method.md eq. 14), cut at 3h:
@@ -61,6 +67,11 @@ impl Kernel for Gaussian {
         // for callers that evaluate the kernel directly.
         let inside = (r < Self::CUTOFF * self.h) as i32 as f64;
         inside * (-2.0 * self.inv_h2) * self.norm * (-(r * r) * self.inv_h2).exp()
+    }
+    #[inline(always)]
+    fn grad_factor_sq(&self, r2: f64) -> f64 {
+        let inside = (r2 < Self::CUTOFF * Self::CUTOFF * self.h * self.h) as i32 as f64;
+        inside * (-2.0 * self.inv_h2) * self.norm * (-r2 * self.inv_h2).exp()
     }
     fn support(&self) -> f64 {
         Self::CUTOFF * self.h

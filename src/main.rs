@@ -9,7 +9,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "splashdown", version, about = "Weakly compressible SPH for free-surface flow")]
+#[command(
+    name = "splashdown",
+    version,
+    about = "Weakly compressible SPH for free-surface flow"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

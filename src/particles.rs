@@ -34,7 +34,7 @@ impl Kind {
 pub struct Particles {
     /// Position (m).
     pub pos: Vec<Vector>,
-    /// Velocity (m/s) at the current evaluation point of the integrator.
+    /// Velocity (m/s) at the end of the last step.
     pub vel: Vec<Vector>,
     /// Density (kg/m^3).
     pub rho: Vec<f64>,
@@ -51,8 +51,6 @@ pub struct Particles {
     pub drho: Vec<f64>,
     /// Half-step velocity of the leapfrog (m/s).
     pub vel_half: Vec<Vector>,
-    /// Half-step density of the leapfrog (kg/m^3).
-    pub rho_half: Vec<f64>,
 }
 
 impl Particles {
@@ -77,7 +75,6 @@ impl Particles {
         self.acc.push(Vector::zeros());
         self.drho.push(0.0);
         self.vel_half.push(Vector::zeros());
-        self.rho_half.push(rho);
     }
 
     /// How many particles of each kind: (fluid, wall, body).
@@ -109,6 +106,5 @@ impl Particles {
         apply(&mut self.acc, order);
         apply(&mut self.drho, order);
         apply(&mut self.vel_half, order);
-        apply(&mut self.rho_half, order);
     }
 }

@@ -7,11 +7,15 @@
 //! the same for any number of threads.
 //!
 //! Passes of the plain WCSPH model (method.md §1):
-//! 1. `eos`: P_a from rho_a (eq. 8), and P_a / rho_a^2 for the momentum sum;
-//! 2. `forces`: one neighbour sweep summing the continuity rate (eq. 6) and
-//!    the momentum equation's pressure and viscous terms (eq. 7), plus
-//!    gravity for fluid particles. The viscous term is compiled out of the
-//!    loop when mu = 0 (a const generic), not tested per pair.
+//! 1. `continuity`: the density rate (eq. 6), a neighbour sweep;
+//! 2. `eos`: P_a from rho_a (eq. 8), and P_a / rho_a^2 for the momentum sum;
+//! 3. `momentum`: a neighbour sweep summing the pressure and viscous terms
+//!    of eq. 7, plus gravity for fluid particles. The viscous term is
+//!    compiled out of the loop when mu = 0 (a const generic), not tested
+//!    per pair.
+//!
+//! The integrator (see `integrator`) runs continuity at the middle of the
+//! step and momentum at its end, so they are two sweeps.
 
 use crate::dim::Vector;
 use crate::kernel::{CubicSpline, Gaussian, Kernel, KernelKind, WendlandC2};
@@ -65,7 +69,7 @@ impl Pipeline {
 
     /// The passes and terms this pipeline runs, in order.
     pub fn terms(&self) -> Vec<&'static str> {
-        let mut t = vec!["eos", "continuity", "pressure"];
+        let mut t = vec!["continuity", "eos", "pressure"];
         if self.viscous() {
             t.push("viscosity");
         }
@@ -75,14 +79,25 @@ impl Pipeline {
         t
     }
 
-    /// Evaluates d rho/dt and du/dt of every particle at the current state.
-    /// `grid` must have been built on the particles' current positions.
-    pub fn evaluate(&mut self, ps: &mut Particles, grid: &Grid) {
+    /// The continuity pass (eq. 6): d rho/dt of every particle, with the
+    /// velocities `ps.vel_half`. `grid` must hold the particles' neighbours.
+    pub fn continuity(&self, ps: &mut Particles, grid: &Grid) {
+        match self.kernel {
+            KernelKind::Gaussian => continuity(&Gaussian::new(self.h), self, ps, grid),
+            KernelKind::WendlandC2 => continuity(&WendlandC2::new(self.h), self, ps, grid),
+            KernelKind::CubicSpline => continuity(&CubicSpline::new(self.h), self, ps, grid),
+        }
+    }
+
+    /// The equation of state, then the momentum pass (eq. 7): du/dt of
+    /// every fluid and body particle at the current densities, with the
+    /// velocities `ps.vel_half` in the viscous term.
+    pub fn momentum(&mut self, ps: &mut Particles, grid: &Grid) {
         self.eos_pass(ps);
         match self.kernel {
-            KernelKind::Gaussian => self.forces_with(Gaussian::new(self.h), ps, grid),
-            KernelKind::WendlandC2 => self.forces_with(WendlandC2::new(self.h), ps, grid),
-            KernelKind::CubicSpline => self.forces_with(CubicSpline::new(self.h), ps, grid),
+            KernelKind::Gaussian => self.momentum_with(Gaussian::new(self.h), ps, grid),
+            KernelKind::WendlandC2 => self.momentum_with(WendlandC2::new(self.h), ps, grid),
+            KernelKind::CubicSpline => self.momentum_with(CubicSpline::new(self.h), ps, grid),
         }
     }
 
@@ -104,37 +119,29 @@ impl Pipeline {
         }
     }
 
-    fn forces_with<K: Kernel>(&self, k: K, ps: &mut Particles, grid: &Grid) {
+    fn momentum_with<K: Kernel>(&self, k: K, ps: &mut Particles, grid: &Grid) {
         if self.viscous() {
-            forces::<K, true>(&k, self, ps, grid);
+            momentum::<K, true>(&k, self, ps, grid);
         } else {
-            forces::<K, false>(&k, self, ps, grid);
+            momentum::<K, false>(&k, self, ps, grid);
         }
     }
 }
 
-/// Pass 2: continuity (eq. 6) and momentum (eq. 7) in one neighbour sweep.
-///
-/// For particle a:
+/// The continuity pass (method.md eq. 6), for every particle a (walls too:
+/// dynamic boundary particles evolve their density):
 ///   drho_a = sum_b m_b u_ab . grad_a W_ab
-///   acc_a  = g [a is fluid] - sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab
-///            + [VISCOUS] sum_b 2 mu m_b (r_ab . grad_a W_ab) / (rho_a rho_b (r_ab^2 + 0.01 h^2)) u_ab
-/// The self pair contributes nothing (grad W = 0 at r = 0) and is not skipped.
-fn forces<K: Kernel, const VISCOUS: bool>(k: &K, pl: &Pipeline, ps: &mut Particles, grid: &Grid) {
+/// The self pair contributes nothing (u_aa = 0) and is not skipped.
+fn continuity<K: Kernel>(k: &K, pl: &Pipeline, ps: &mut Particles, grid: &Grid) {
     let support2 = pl.support() * pl.support();
-    let eta2 = 0.01 * pl.h * pl.h;
-    let (mu, g) = (pl.mu, pl.gravity);
-    let (pos, vel, rho, mass, kind) = (&ps.pos, &ps.vel, &ps.rho, &ps.mass, &ps.kind);
-    let p_rho2 = &pl.p_rho2;
-    ps.acc
+    let (pos, vel, mass) = (&ps.pos, &ps.vel_half, &ps.mass);
+    ps.drho
         .par_iter_mut()
-        .zip(ps.drho.par_iter_mut())
         .enumerate()
         .with_min_len(CHUNK)
-        .for_each(|(a, (acc, drho))| {
-            let (xa, va, rho_a, pa_rho2) = (pos[a], vel[a], rho[a], p_rho2[a]);
-            let mut sum_acc = Vector::zeros();
-            let mut sum_drho = 0.0;
+        .for_each(|(a, drho)| {
+            let (xa, va) = (pos[a], vel[a]);
+            let mut sum = 0.0;
             for range in grid.candidates(a) {
                 for b in range {
                     let r_ab = xa - pos[b];
@@ -142,22 +149,57 @@ fn forces<K: Kernel, const VISCOUS: bool>(k: &K, pl: &Pipeline, ps: &mut Particl
                     if r2 >= support2 {
                         continue;
                     }
-                    let grad = r_ab * k.grad_factor(r2.sqrt());
-                    let u_ab = va - vel[b];
+                    let grad = r_ab * k.grad_factor_sq(r2);
+                    sum += continuity::density_rate(mass[b], &(va - vel[b]), &grad);
+                }
+            }
+            *drho = sum;
+        });
+}
+
+/// The momentum pass (method.md eq. 7), for every fluid and body particle a:
+///   acc_a = g [a is fluid] - sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab
+///           + [VISCOUS] sum_b 2 mu m_b (r_ab . grad_a W_ab) / (rho_a rho_b (r_ab^2 + 0.01 h^2)) u_ab
+/// Wall particles never move: their acceleration is not computed (left 0).
+/// The self pair contributes nothing (grad W = 0 at r = 0) and is not skipped.
+fn momentum<K: Kernel, const VISCOUS: bool>(k: &K, pl: &Pipeline, ps: &mut Particles, grid: &Grid) {
+    let support2 = pl.support() * pl.support();
+    let eta2 = 0.01 * pl.h * pl.h;
+    let (mu, g) = (pl.mu, pl.gravity);
+    let (pos, vel, rho, mass, kind) = (&ps.pos, &ps.vel_half, &ps.rho, &ps.mass, &ps.kind);
+    let p_rho2 = &pl.p_rho2;
+    ps.acc
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(CHUNK)
+        .for_each(|(a, acc)| {
+            if kind[a] == Kind::Wall {
+                *acc = Vector::zeros();
+                return;
+            }
+            let (xa, va, rho_a, pa_rho2) = (pos[a], vel[a], rho[a], p_rho2[a]);
+            let mut sum = Vector::zeros();
+            for range in grid.candidates(a) {
+                for b in range {
+                    let r_ab = xa - pos[b];
+                    let r2 = r_ab.norm_squared();
+                    if r2 >= support2 {
+                        continue;
+                    }
+                    let grad = r_ab * k.grad_factor_sq(r2);
                     let m_b = mass[b];
-                    sum_drho += continuity::density_rate(m_b, &u_ab, &grad);
-                    sum_acc += momentum::pressure(m_b, pa_rho2, p_rho2[b], &grad);
+                    sum += momentum::pressure(m_b, pa_rho2, p_rho2[b], &grad);
                     if VISCOUS {
-                        sum_acc += momentum::viscosity(
+                        let u_ab = va - vel[b];
+                        sum += momentum::viscosity(
                             mu, m_b, rho_a, rho[b], &r_ab, r2, eta2, &grad, &u_ab,
                         );
                     }
                 }
             }
             if kind[a] == Kind::Fluid {
-                sum_acc += g;
+                sum += g;
             }
-            *acc = sum_acc;
-            *drho = sum_drho;
+            *acc = sum;
         });
 }

@@ -13,7 +13,8 @@ pub fn columns(scene: &Scene) -> Vec<String> {
     scene.series_columns()
 }
 
-/// One row of `series.csv`, in the order of `columns`.
+/// One row of `series.csv`, in the order of `columns`. Its `dt` is the
+/// stability limit of the next step (steps are clipped to hit output instants).
 pub fn sample(scene: &Scene, sim: &Simulation) -> Vec<f64> {
     let ps = &sim.particles;
     let t = scene.run.time_origin + sim.t;
@@ -24,7 +25,7 @@ pub fn sample(scene: &Scene, sim: &Simulation) -> Vec<f64> {
         }
     }
     let (dev, _) = crate::health::max_density_deviation(ps, scene.fluid.rho0);
-    let mut row = vec![t, sim.dt, kinetic, dev];
+    let mut row = vec![t, sim.dt_limit, kinetic, dev];
     for p in &scene.probes {
         row.push(measure(scene, sim, p));
     }

@@ -79,11 +79,7 @@ impl Reference {
                 break;
             }
         }
-        let body: String = text
-            .lines()
-            .skip(body_start)
-            .collect::<Vec<_>>()
-            .join("\n");
+        let body: String = text.lines().skip(body_start).collect::<Vec<_>>().join("\n");
         let mut reader = csv::ReaderBuilder::new()
             .trim(csv::Trim::All)
             .from_reader(body.as_bytes());

@@ -324,7 +324,12 @@ pub fn describe(scene: &Scene) -> String {
         scene.fluid.gravity[1]
     );
     match Simulation::new(scene) {
-        Ok(sim) => s += &format!("first dt     {:.4e} s (CFL {})\n", sim.dt_first, scene.run.cfl),
+        Ok(sim) => {
+            s += &format!(
+                "first dt     {:.4e} s (CFL {})\n",
+                sim.dt_first, scene.run.cfl
+            )
+        }
         Err(e) => s += &format!("first dt     none: the initial state is unhealthy: {e}\n"),
     }
     s += &format!(
@@ -337,7 +342,18 @@ pub fn describe(scene: &Scene) -> String {
         s += &format!("reference    {} vs {}\n", c.quantity, c.file.display());
     }
     if !scene.run.snapshots.is_empty() {
-        let ts: Vec<String> = scene.run.snapshots.iter().map(|t| format!("{t}")).collect();
+        let ts: Vec<String> = scene
+            .run
+            .snapshots
+            .iter()
+            .map(|&t| {
+                if t > scene.run.t_end {
+                    format!("{t} (after t_end: not taken)")
+                } else {
+                    format!("{t}")
+                }
+            })
+            .collect();
         s += &format!("snapshots    at t = {} s\n", ts.join(", "));
     }
     s += "params      ";

@@ -78,34 +78,66 @@ impl Simulation {
         Ok(sim)
     }
 
-    /// Rebuilds the neighbour grid on the current positions (reordering the
-    /// particles by cell) and evaluates every pass of the pipeline.
-    fn evaluate(&mut self) {
+    /// Rebuilds the neighbour grid on the current positions, reordering
+    /// the particles by cell. `skin` (m) widens the cells beyond the kernel
+    /// support so that the grid stays valid while particles move by up to
+    /// skin/2 each.
+    fn rebuild(&mut self, skin: f64) {
         let t0 = Instant::now();
-        let (grid, order) = Grid::build(&self.particles.pos, self.pipeline.support());
+        let (grid, order) = Grid::build(&self.particles.pos, self.pipeline.support() + skin);
         self.particles.permute(&order);
         self.grid = grid;
-        let t1 = Instant::now();
-        self.pipeline.evaluate(&mut self.particles, &self.grid);
-        self.timings.neighbours += t1 - t0;
-        self.timings.forces += t1.elapsed();
+        self.timings.neighbours += t0.elapsed();
     }
 
-    /// Advances by one step of at most `dt_max` (s), the stability limit
-    /// permitting; returns the step taken.
+    fn continuity(&mut self) {
+        let t0 = Instant::now();
+        self.pipeline.continuity(&mut self.particles, &self.grid);
+        self.timings.forces += t0.elapsed();
+    }
+
+    fn momentum(&mut self) {
+        let t0 = Instant::now();
+        self.pipeline.momentum(&mut self.particles, &self.grid);
+        self.timings.forces += t0.elapsed();
+    }
+
+    /// The rates of the initial state.
+    fn evaluate(&mut self) {
+        self.particles.vel_half.clone_from(&self.particles.vel);
+        self.rebuild(0.0);
+        self.continuity();
+        self.momentum();
+    }
+
+    /// Advances by one leapfrog step (see `integrator`) of at most
+    /// `dt_max` (s), the stability limit permitting; returns the step taken.
+    ///
+    /// The grid is built once, at the middle of the step, with cells
+    /// widened by dt |u|_max: every particle then moves at most half that
+    /// before the end of the step, so the grid still holds every pair within
+    /// the kernel support for the momentum pass at the end positions.
     pub fn step(&mut self, dt_max: f64) -> Result<f64, Unstable> {
         let dt = self.dt_limit.min(dt_max);
         let t0 = Instant::now();
-        integrator::kick_drift(&mut self.particles, dt);
+        let u_max = integrator::first_kick(&mut self.particles, dt);
+        integrator::drift(&mut self.particles, 0.5 * dt);
         self.timings.integrate += t0.elapsed();
         self.t += dt;
         self.steps += 1;
         self.dt = dt;
         self.check_positions()?;
-        self.evaluate();
+        self.rebuild(dt * u_max);
+        self.continuity();
         let t1 = Instant::now();
-        integrator::kick(&mut self.particles, dt);
+        integrator::advance_density(&mut self.particles, dt);
+        integrator::drift(&mut self.particles, 0.5 * dt);
         self.timings.integrate += t1.elapsed();
+        self.check_positions()?;
+        self.momentum();
+        let t2 = Instant::now();
+        integrator::second_kick(&mut self.particles, dt);
+        self.timings.integrate += t2.elapsed();
         self.check_state()?;
         Ok(dt)
     }

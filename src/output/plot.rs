@@ -27,8 +27,8 @@ use std::panic::{self, AssertUnwindSafe};
 use std::path::Path;
 use std::sync::OnceLock;
 
-use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::cartesian::Cartesian2d;
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -139,13 +139,16 @@ struct Span {
 impl Span {
     /// The smallest span holding every finite value, or `None` if there are none.
     fn covering(values: impl IntoIterator<Item = f64>) -> Option<Span> {
-        values
-            .into_iter()
-            .filter(|v| v.is_finite())
-            .fold(None, |span: Option<Span>, v| match span {
+        values.into_iter().filter(|v| v.is_finite()).fold(
+            None,
+            |span: Option<Span>, v| match span {
                 None => Some(Span { lo: v, hi: v }),
-                Some(s) => Some(Span { lo: s.lo.min(v), hi: s.hi.max(v) }),
-            })
+                Some(s) => Some(Span {
+                    lo: s.lo.min(v),
+                    hi: s.hi.max(v),
+                }),
+            },
+        )
     }
 
     fn width(self) -> f64 {
@@ -158,12 +161,18 @@ impl Span {
 
     /// Grows the span by `amount` on each side.
     fn grown(self, amount: f64) -> Span {
-        Span { lo: self.lo - amount, hi: self.hi + amount }
+        Span {
+            lo: self.lo - amount,
+            hi: self.hi + amount,
+        }
     }
 
-    /// A span of zero width becomes `±half_width` around its value.
+    /// A span of (next to) zero width becomes `±half_width` around its value.
+    ///
+    /// "Next to zero" is relative to the values' size: plotters cannot place ticks
+    /// on an axis only a few floating-point steps wide.
     fn unflattened(self, half_width: f64) -> Span {
-        if self.width() > 0.0 {
+        if self.width() > 1e-12 * self.lo.abs().max(self.hi.abs()) {
             self
         } else {
             self.grown(half_width)
@@ -187,7 +196,10 @@ impl Span {
             self
         } else {
             let c = self.centre();
-            Span { lo: c - 0.5 * width, hi: c + 0.5 * width }
+            Span {
+                lo: c - 0.5 * width,
+                hi: c + 0.5 * width,
+            }
         }
     }
 
@@ -214,50 +226,65 @@ fn check_drawable(spans: &[Span]) -> DrawResult {
 /// Turns a tick value into its label.
 type TickFormatter = dyn Fn(&f64) -> String;
 
+/// Indices `k` of the multiples `k * step` that lie in `span`, first and last.
+/// The tolerance keeps 0.6 / 0.1 = 5.9999... from dropping the tick at 0.6.
+fn tick_indices(span: Span, step: f64) -> (f64, f64) {
+    (
+        (span.lo / step - 1e-9).ceil(),
+        (span.hi / step + 1e-9).floor(),
+    )
+}
+
 /// The spacing plotters uses between ticks on a linear axis over `span` with at
 /// most `max_ticks` ticks: the smallest 1, 2 or 5 times a power of ten that fits.
 fn tick_step(span: Span, max_ticks: usize) -> f64 {
     let max_ticks = max_ticks.max(2) as f64;
-    let mut decade = 10f64.powf((span.width() / max_ticks).log10().floor() - 1.0);
-    loop {
-        for multiple in [1.0, 2.0, 5.0] {
-            let step = multiple * decade;
-            let count = (span.hi / step).floor() - (span.lo / step).ceil() + 1.0;
-            // `!(count > max)` also ends the search if rounding produced NaN.
-            if !(count > max_ticks) {
-                return step;
-            }
-        }
-        decade *= 10.0;
-    }
+    let fits = |step: f64| {
+        let (first, last) = tick_indices(span, step);
+        last - first + 1.0 <= max_ticks
+    };
+    // The answer lies within a couple of decades above width / max_ticks.
+    let first_decade = (span.width() / max_ticks).log10().floor() - 1.0;
+    (0..4)
+        .flat_map(|d| [1.0, 2.0, 5.0].map(|m| m * 10f64.powf(first_decade + f64::from(d))))
+        .find(|&step| fits(step))
+        .unwrap_or(span.width())
 }
 
 /// Tick values on a linear axis, as [`tick_step`] spaces them.
 fn tick_values(span: Span, max_ticks: usize) -> Vec<f64> {
     let step = tick_step(span, max_ticks);
-    let first = (span.lo / step).ceil() as i64;
-    let last = (span.hi / step).floor() as i64;
-    (first..=last).map(|k| k as f64 * step).collect()
+    let (first, last) = tick_indices(span, step);
+    (first as i64..=last as i64)
+        .take(max_ticks.max(2))
+        .map(|k| k as f64 * step)
+        .collect()
 }
 
 /// Tick labels for a linear axis over `span` with at most `max_ticks` ticks, all
-/// to the same absolute precision: just enough to tell neighbouring ticks apart.
-/// Very large or very small magnitudes use scientific notation (`1.05e5`).
+/// with the same number of decimals: just enough to tell neighbouring ticks apart.
+/// Very large or very small magnitudes are written with one shared power of ten
+/// (`0.95e5`, `1.00e5`, `1.05e5`) so the labels line up.
 fn linear_tick_formatter(span: Span, max_ticks: usize) -> impl Fn(&f64) -> String {
     let step = tick_step(span, max_ticks);
     // The small offset keeps log10(0.1) = -0.99999... from costing a digit.
-    let decade = |v: f64| (v.abs().log10() + 1e-9).floor();
-    let step_decade = decade(step);
+    let step_decade = (step.log10() + 1e-9).floor();
     let magnitude = span.lo.abs().max(span.hi.abs());
+    let exponent = (magnitude.log10() + 1e-9).floor();
     let scientific = !(1e-3..1e6).contains(&magnitude);
+    let digits = if scientific {
+        exponent - step_decade
+    } else {
+        -step_decade
+    };
+    let digits = digits.clamp(0.0, 9.0) as usize;
     move |&v: &f64| {
         // Rounding noise such as -1e-17 must print as 0, never "-0.0".
         let v = if v.abs() < 1e-6 * step { 0.0 } else { v };
         if scientific && v != 0.0 {
-            let digits = (decade(v) - step_decade).clamp(0.0, 6.0) as usize;
-            format!("{v:.digits$e}")
+            let mantissa = v / 10f64.powf(exponent);
+            format!("{mantissa:.digits$}e{exponent}")
         } else {
-            let digits = (-step_decade).clamp(0.0, 9.0) as usize;
             format!("{v:.digits$}")
         }
     }
@@ -294,7 +321,12 @@ fn draw_centred_text(area: &Canvas, text: &str, size: f64, at: (i32, i32)) -> Dr
 /// Fills `root` with a title and a centred "no data" notice.
 fn draw_no_data(root: &Canvas, title: &str, title_size: f64, title_height: u32) -> DrawResult {
     let (w, h) = root.dim_in_pixel();
-    draw_centred_text(root, title, title_size, ((w / 2) as i32, (title_height / 2) as i32))?;
+    draw_centred_text(
+        root,
+        title,
+        title_size,
+        ((w / 2) as i32, (title_height / 2) as i32),
+    )?;
     draw_centred_text(root, "no data", 24.0, ((w / 2) as i32, (h / 2) as i32))?;
     Ok(())
 }
@@ -339,15 +371,21 @@ pub fn line_plot(
     log_log: bool,
 ) -> Result<(), PlotError> {
     write_plot(path, || {
-        let usable: Vec<Vec<(f64, f64)>> =
-            curves.iter().map(|c| usable_points(&c.points, log_log)).collect();
+        let usable: Vec<Vec<(f64, f64)>> = curves
+            .iter()
+            .map(|c| usable_points(&c.points, log_log))
+            .collect();
         let root = BitMapBackend::new(path, LINE_PLOT_SIZE).into_drawing_area();
         root.fill(&WHITE)?;
 
         let all_points = || usable.iter().flatten();
         let x_data = Span::covering(all_points().map(|p| p.0));
         let y_data = Span::covering(all_points().map(|p| p.1));
-        let text = AxisText { title, x_label, y_label };
+        let text = AxisText {
+            title,
+            x_label,
+            y_label,
+        };
         match (x_data, y_data) {
             (Some(x), Some(y)) if log_log => {
                 let (x, y) = (log_axis_span(x), log_axis_span(y));
@@ -357,8 +395,19 @@ pub fn line_plot(
                 let corner = quietest_corner(&usable, |(px, py)| {
                     (log_fraction(x, px), log_fraction(y, py))
                 });
-                let ticks = (&log_tick_label as &TickFormatter, &log_tick_label as &TickFormatter);
-                draw_curves(&root, &text, curves, &usable, (x_axis, y_axis), corner, ticks)?;
+                let ticks = (
+                    &log_tick_label as &TickFormatter,
+                    &log_tick_label as &TickFormatter,
+                );
+                draw_curves(
+                    &root,
+                    &text,
+                    curves,
+                    &usable,
+                    (x_axis, y_axis),
+                    corner,
+                    ticks,
+                )?;
             }
             (Some(x), Some(y)) => {
                 let x = x.unflattened_linear().with_margin(AXIS_MARGIN);
@@ -368,11 +417,18 @@ pub fn line_plot(
                     linear_tick_formatter(x, LINE_PLOT_TICKS),
                     linear_tick_formatter(y, LINE_PLOT_TICKS),
                 );
-                let corner = quietest_corner(&usable, |(px, py)| {
-                    (x.fraction_of(px), y.fraction_of(py))
-                });
+                let corner =
+                    quietest_corner(&usable, |(px, py)| (x.fraction_of(px), y.fraction_of(py)));
                 let ticks = (&x_ticks as &TickFormatter, &y_ticks as &TickFormatter);
-                draw_curves(&root, &text, curves, &usable, (x.lo..x.hi, y.lo..y.hi), corner, ticks)?;
+                draw_curves(
+                    &root,
+                    &text,
+                    curves,
+                    &usable,
+                    (x.lo..x.hi, y.lo..y.hi),
+                    corner,
+                    ticks,
+                )?;
             }
             _ => draw_no_data(&root, title, 28.0, 60)?,
         }
@@ -402,9 +458,12 @@ fn usable_points(points: &[(f64, f64)], log_log: bool) -> Vec<(f64, f64)> {
 /// a single value to one decade) are applied to the logarithms.
 fn log_axis_span(data: Span) -> Span {
     // Keep clear of the ends of the f64 range so 10^x stays finite and nonzero.
-    let decades = Span { lo: data.lo.log10(), hi: data.hi.log10() }
-        .unflattened(0.5)
-        .with_margin(AXIS_MARGIN);
+    let decades = Span {
+        lo: data.lo.log10(),
+        hi: data.hi.log10(),
+    }
+    .unflattened(0.5)
+    .with_margin(AXIS_MARGIN);
     Span {
         lo: 10f64.powf(decades.lo.clamp(-300.0, 300.0)),
         hi: 10f64.powf(decades.hi.clamp(-300.0, 300.0)),
@@ -489,13 +548,13 @@ where
     for (index, (curve, points)) in curves.iter().zip(usable).enumerate() {
         let colour = CURVE_COLOURS[index % CURVE_COLOURS.len()];
         let line = colour.stroke_width(2);
-        let points = points.clone();
+        let points = points.iter().copied();
         let series = match curve.style {
             Style::Line => chart.draw_series(LineSeries::new(points, line))?,
             Style::Dashed => chart.draw_series(DashedLineSeries::new(points, 10, 6, line))?,
-            Style::Markers => chart.draw_series(
-                points.into_iter().map(|p| Circle::new(p, 4, colour.filled())),
-            )?,
+            Style::Markers => {
+                chart.draw_series(points.map(|p| Circle::new(p, 4, colour.filled())))?
+            }
         };
         if curve.label.is_empty() {
             continue;
@@ -548,35 +607,45 @@ const SNAP_MARGIN: u32 = 15;
 const SNAP_X_LABELS: u32 = 55;
 /// Width of the y-axis label area left of the particle chart.
 const SNAP_Y_LABELS: u32 = 85;
-/// Ticks on each axis of a snapshot.
-const SNAP_TICKS: usize = 8;
+/// Most ticks on the x axis of a snapshot.
+const SNAP_X_TICKS: usize = 8;
 /// Largest dot radius in pixels, whatever the particle spacing.
 const MAX_DOT_RADIUS: f64 = 40.0;
-
 /// Wall particle colour.
 const WALL_GREY: RGBColor = RGBColor(150, 150, 150);
 /// Colour of particles whose value is NaN or infinite.
 const BAD_VALUE: RGBColor = RGBColor(255, 0, 255);
 
-/// A particle snapshot (PNG): `coloured` points (x, y, value) drawn as small filled dots
-/// coloured by value with a continuous colour map (e.g. viridis or a blue-white-red map,
-/// value range = min..max of finite values, or `range` if Some) and a vertical colour bar
-/// with ticks labelled by `value_label` (e.g. "pressure (Pa)"); `grey` points (x, y), e.g.
-/// wall particles, drawn as small grey dots; each polyline in `outlines` drawn as a black
-/// closed line (a rigid body's outline). Axes in metres with EQUAL scales (1 m in x is as
-/// many pixels as 1 m in y: choose the image height from the data's aspect ratio within a
-/// width of ~1200 px, height clamped to a sensible 300..1200 px range, padding the shorter
-/// axis range if needed), the `title` (e.g. "t = 0.350 s") at the top.
-/// Dot radius should scale with the particle spacing `dot_spacing` (m) in pixels,
-/// at least 1 px.
+/// Most ticks on a vertical axis `height` pixels tall: about one per 45 px.
+fn vertical_ticks(height: u32) -> usize {
+    (height / 45).clamp(3, 10) as usize
+}
+
+/// A particle snapshot (PNG) with the `title` (e.g. "t = 0.350 s") at the top.
 ///
-/// Details: the colour map is viridis; values outside the range take the end
-/// colours, and particles with a non-finite value are drawn magenta. Points with a
-/// non-finite position are skipped. A dot is `dot_spacing` wide (so neighbouring
-/// dots touch), at least 2 px (radius 1 px) and at most 81 px; below ~4 px the dots
-/// are small squares so a particle lattice is drawn without gaps. A non-positive or
-/// non-finite spacing gives the smallest dots. With no coloured points and no `range`, the
-/// colour bar is left out. `path` must end in `.png`.
+/// * `coloured` points `(x, y, value)` are filled dots coloured by value with the
+///   viridis colour map over `range`, or over the min..max of the finite values if
+///   `range` is `None`. A vertical colour bar on the right has ticks and the caption
+///   `value_label` (e.g. "pressure (Pa)"). Values outside the range take the end
+///   colours; a non-finite value is drawn magenta.
+/// * `grey` points `(x, y)`, e.g. wall particles, are grey dots (drawn first, so
+///   fluid particles are on top).
+/// * each polyline in `outlines` (a rigid body's outline) is drawn as a black
+///   closed line.
+///
+/// Both axes are in metres with equal scales: 1 m in x is as many pixels as 1 m in
+/// y. The image is 1200 px wide and its height (300..=1200 px) follows the data's
+/// aspect ratio; the shorter axis range is padded when the height hits a limit.
+///
+/// A dot is `dot_spacing` metres across, so neighbouring particles touch, but at
+/// least 2 px (radius 1 px) and at most 81 px. Dots under ~4.5 px are small
+/// squares, which tile a particle lattice without gaps; a non-positive or
+/// non-finite spacing gives the smallest dots.
+///
+/// Points with a non-finite position are skipped; a `range` with a non-finite end
+/// is ignored, and a zero-width value range is widened. With no coloured points
+/// and no `range` the colour bar is left out; with no finite positions at all the
+/// PNG shows the title and "no data". `path` must end in `.png`.
 #[allow(clippy::too_many_arguments)]
 pub fn particle_snapshot(
     path: &Path,
@@ -589,7 +658,11 @@ pub fn particle_snapshot(
     dot_spacing: f64,
 ) -> Result<(), PlotError> {
     write_plot(path, || {
-        let spacing = if dot_spacing.is_finite() && dot_spacing > 0.0 { dot_spacing } else { 0.0 };
+        let spacing = if dot_spacing.is_finite() && dot_spacing > 0.0 {
+            dot_spacing
+        } else {
+            0.0
+        };
         let Some((x, y)) = particle_extent(coloured, grey, outlines, spacing) else {
             let root = BitMapBackend::new(path, (SNAP_WIDTH, 600)).into_drawing_area();
             root.fill(&WHITE)?;
@@ -606,29 +679,24 @@ pub fn particle_snapshot(
 
         let root = BitMapBackend::new(path, (SNAP_WIDTH, frame.height)).into_drawing_area();
         root.fill(&WHITE)?;
-        let (title_strip, body) = root.split_vertically(SNAP_TITLE_HEIGHT);
+        let (title_strip, chart_area, bar_area) = SnapshotFrame::regions(&root);
         draw_centred_text(
             &title_strip,
             title,
             26.0,
             ((SNAP_WIDTH / 2) as i32, (SNAP_TITLE_HEIGHT / 2) as i32),
         )?;
-        let (chart_area, bar_area) = body.split_horizontally(SNAP_WIDTH - SNAP_BAR_STRIP);
-
-        let mut chart = ChartBuilder::on(&chart_area)
-            .margin(SNAP_MARGIN)
-            .x_label_area_size(SNAP_X_LABELS)
-            .y_label_area_size(SNAP_Y_LABELS)
-            .build_cartesian_2d(frame.x.lo..frame.x.hi, frame.y.lo..frame.y.hi)?;
+        let mut chart = frame.particle_chart(&chart_area)?;
+        let y_ticks_max = vertical_ticks(frame.plot_height);
         let (x_ticks, y_ticks) = (
-            linear_tick_formatter(frame.x, SNAP_TICKS),
-            linear_tick_formatter(frame.y, SNAP_TICKS),
+            linear_tick_formatter(frame.x, SNAP_X_TICKS),
+            linear_tick_formatter(frame.y, y_ticks_max),
         );
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_labels(SNAP_TICKS)
-            .y_labels(SNAP_TICKS)
+            .x_labels(SNAP_X_TICKS)
+            .y_labels(y_ticks_max)
             .x_label_formatter(&x_ticks)
             .y_label_formatter(&y_ticks)
             .x_desc("x (m)")
@@ -640,26 +708,42 @@ pub fn particle_snapshot(
         let colour_map = ColourMap::viridis();
         let finite_xy = |&(x, y): &(f64, f64)| x.is_finite() && y.is_finite();
         let dot = Dot::for_diameter(spacing * frame.px_per_m);
-        let walls = grey.iter().copied().filter(finite_xy).map(|p| (p, WALL_GREY));
+        let walls = grey
+            .iter()
+            .copied()
+            .filter(finite_xy)
+            .map(|p| (p, WALL_GREY));
         dot.draw_all(&mut chart, walls)?;
-        let fluid = coloured.iter().filter(|(x, y, _)| finite_xy(&(*x, *y))).map(|&(x, y, value)| {
-            let colour = match values {
-                Some(span) if value.is_finite() => colour_map.at(span.fraction_of(value)),
-                _ => BAD_VALUE,
-            };
-            ((x, y), colour)
-        });
+        let fluid = coloured
+            .iter()
+            .filter(|(x, y, _)| finite_xy(&(*x, *y)))
+            .map(|&(x, y, value)| {
+                let colour = match values {
+                    Some(span) if value.is_finite() => colour_map.at(span.fraction_of(value)),
+                    _ => BAD_VALUE,
+                };
+                ((x, y), colour)
+            });
         dot.draw_all(&mut chart, fluid)?;
         for outline in outlines {
             let mut ring: Vec<(f64, f64)> = outline.iter().copied().filter(finite_xy).collect();
             if let Some(&first) = ring.first() {
                 ring.push(first);
             }
-            chart.draw_series(std::iter::once(PathElement::new(ring, BLACK.stroke_width(2))))?;
+            chart.draw_series(std::iter::once(PathElement::new(
+                ring,
+                BLACK.stroke_width(2),
+            )))?;
         }
 
         if let Some(values) = values {
-            draw_colour_bar(&bar_area, values, value_label, &colour_map, frame.plot_height)?;
+            draw_colour_bar(
+                &bar_area,
+                values,
+                value_label,
+                &colour_map,
+                frame.plot_height,
+            )?;
         }
         root.present()?;
         Ok(())
@@ -694,13 +778,23 @@ fn particle_extent(
     Some((pad(x), pad(y)))
 }
 
-/// The colour scale's range: `range` if usable, else the finite values' extent.
+/// The colour scale's range: `range` if usable, else the extent of the finite
+/// values of the drawn particles.
 fn value_span(coloured: &[(f64, f64, f64)], range: Option<(f64, f64)>) -> Option<Span> {
     let given = range
         .filter(|(a, b)| a.is_finite() && b.is_finite())
-        .map(|(a, b)| Span { lo: a.min(b), hi: a.max(b) });
+        .map(|(a, b)| Span {
+            lo: a.min(b),
+            hi: a.max(b),
+        });
     given
-        .or_else(|| Span::covering(coloured.iter().map(|p| p.2)))
+        .or_else(|| {
+            // Only particles that are actually drawn count.
+            let drawn = coloured
+                .iter()
+                .filter(|p| p.0.is_finite() && p.1.is_finite());
+            Span::covering(drawn.map(|p| p.2))
+        })
         .map(Span::unflattened_linear)
 }
 
@@ -727,7 +821,8 @@ impl SnapshotFrame {
         // Plotters maps an axis range onto (pixels - 1) pixel steps.
         let steps_w = f64::from(plot_w - 1);
         let wanted_steps_h = y.width() * steps_w / x.width();
-        let plot_h = (wanted_steps_h.round() + 1.0).clamp(f64::from(min_plot_h), f64::from(max_plot_h));
+        let plot_h =
+            (wanted_steps_h.round() + 1.0).clamp(f64::from(min_plot_h), f64::from(max_plot_h));
         let steps_h = plot_h - 1.0;
 
         let px_per_m = (steps_w / x.width()).min(steps_h / y.width());
@@ -738,6 +833,28 @@ impl SnapshotFrame {
             y: y.padded_to(steps_h / px_per_m),
             px_per_m,
         }
+    }
+
+    /// Splits a snapshot image into the title strip, the particle chart's area
+    /// and the colour bar's strip.
+    fn regions<'a>(root: &Canvas<'a>) -> (Canvas<'a>, Canvas<'a>, Canvas<'a>) {
+        let (title_strip, body) = root.split_vertically(SNAP_TITLE_HEIGHT);
+        let (chart_area, bar_area) = body.split_horizontally(SNAP_WIDTH - SNAP_BAR_STRIP);
+        (title_strip, chart_area, bar_area)
+    }
+
+    /// The particle chart (axes not yet drawn) on the area from [`Self::regions`];
+    /// its plotting area is exactly the size [`Self::fit`] planned for.
+    fn particle_chart<'a, 'b>(
+        &self,
+        chart_area: &'a Canvas<'b>,
+    ) -> Result<ParticleChart<'a, 'b>, Box<dyn Error>> {
+        let chart = ChartBuilder::on(chart_area)
+            .margin(SNAP_MARGIN)
+            .x_label_area_size(SNAP_X_LABELS)
+            .y_label_area_size(SNAP_Y_LABELS)
+            .build_cartesian_2d(self.x.lo..self.x.hi, self.y.lo..self.y.hi)?;
+        Ok(chart)
     }
 }
 
@@ -763,10 +880,14 @@ impl Dot {
         if diameter < 4.5 {
             // Rounding up makes neighbours overlap by under a pixel instead of
             // leaving gaps.
-            Dot::Square { side: diameter.ceil().max(2.0) as i32 }
+            Dot::Square {
+                side: diameter.ceil().max(2.0) as i32,
+            }
         } else {
             // Plotters' circle of radius r covers 2r + 1 pixels.
-            Dot::Disc { radius: ((diameter - 1.0) / 2.0).round().min(MAX_DOT_RADIUS) as u32 }
+            Dot::Disc {
+                radius: ((diameter - 1.0) / 2.0).round().min(MAX_DOT_RADIUS) as u32,
+            }
         }
     }
 
@@ -786,7 +907,9 @@ impl Dot {
                 }))?;
             }
             Dot::Disc { radius } => {
-                chart.draw_series(dots.map(|(at, colour)| Circle::new(at, radius, colour.filled())))?;
+                chart.draw_series(
+                    dots.map(|(at, colour)| Circle::new(at, radius, colour.filled())),
+                )?;
             }
         }
         Ok(())
@@ -863,11 +986,18 @@ fn draw_colour_bar(
     }
     area.draw(&Rectangle::new([(BAR_LEFT, top), (right, bottom)], BLACK))?;
 
-    let label = linear_tick_formatter(values, SNAP_TICKS);
-    let text = (FONT, 15).into_font().color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center));
-    for v in tick_values(values, SNAP_TICKS) {
+    let max_ticks = vertical_ticks(plot_height);
+    let label = linear_tick_formatter(values, max_ticks);
+    let text = (FONT, 15)
+        .into_font()
+        .color(&BLACK)
+        .pos(Pos::new(HPos::Left, VPos::Center));
+    for v in tick_values(values, max_ticks) {
         let y = bottom - (values.fraction_of(v) * f64::from(rows)).round() as i32;
-        area.draw(&PathElement::new(vec![(right, y), (right + TICK_LENGTH, y)], BLACK))?;
+        area.draw(&PathElement::new(
+            vec![(right, y), (right + TICK_LENGTH, y)],
+            BLACK,
+        ))?;
         area.draw_text(&label(&v), &text, (right + TICK_LENGTH + 4, y))?;
     }
 
@@ -877,7 +1007,11 @@ fn draw_colour_bar(
         .transform(FontTransform::Rotate270)
         .color(&BLACK)
         .pos(Pos::new(HPos::Center, VPos::Center));
-    area.draw_text(value_label, &caption, (width as i32 - 22, (top + bottom) / 2))?;
+    area.draw_text(
+        value_label,
+        &caption,
+        (width as i32 - 22, (top + bottom) / 2),
+    )?;
     Ok(())
 }
 
@@ -897,20 +1031,44 @@ mod tests {
         dir
     }
 
+    /// Removes a passing test's output (a failing test leaves it for inspection).
+    fn clean_up(dir: &Path) {
+        std::fs::remove_dir_all(dir).ok();
+        // The per-process parent goes once the last test has emptied it.
+        if let Some(parent) = dir.parent() {
+            std::fs::remove_dir(parent).ok();
+        }
+    }
+
     fn assert_png(path: &Path) {
         let bytes = std::fs::read(path).expect("plot file was written");
-        assert!(bytes.starts_with(&PNG_SIGNATURE), "{} is not a PNG", path.display());
+        assert!(
+            bytes.starts_with(&PNG_SIGNATURE),
+            "{} is not a PNG",
+            path.display()
+        );
     }
 
     #[test]
     fn line_plots_are_written() {
         let dir = scratch_dir("line");
-        let sine: Vec<_> = (0..200).map(|i| (i as f64 * 0.05, (i as f64 * 0.05).sin())).collect();
+        let sine: Vec<_> = (0..200)
+            .map(|i| (i as f64 * 0.05, (i as f64 * 0.05).sin()))
+            .collect();
         let curves = vec![
-            Curve { label: "sin t".into(), points: sine, style: Style::Line },
+            Curve {
+                label: "sin t".into(),
+                points: sine,
+                style: Style::Line,
+            },
             Curve {
                 label: "with gaps".into(),
-                points: vec![(0.0, 0.5), (f64::NAN, 1.0), (5.0, f64::INFINITY), (9.0, -0.5)],
+                points: vec![
+                    (0.0, 0.5),
+                    (f64::NAN, 1.0),
+                    (5.0, f64::INFINITY),
+                    (9.0, -0.5),
+                ],
                 style: Style::Markers,
             },
         ];
@@ -919,6 +1077,7 @@ mod tests {
             line_plot(&path, "Test", "t (s)", "y", &curves, log_log).unwrap();
             assert_png(&path);
         }
+        clean_up(&dir);
     }
 
     #[test]
@@ -937,12 +1096,29 @@ mod tests {
         line_plot(&nan_path, "All NaN", "x", "y", &all_nan, true).unwrap();
         assert_png(&nan_path);
 
-        let single = vec![Curve { label: "one".into(), points: vec![(1.0, 2.0)], style: Style::Line }];
+        let single: Vec<_> = [Style::Line, Style::Dashed, Style::Markers]
+            .into_iter()
+            .map(|style| Curve {
+                label: format!("{style:?}"),
+                points: vec![(1.0, 2.0)],
+                style,
+            })
+            .collect();
         for log_log in [false, true] {
             let path = dir.join(format!("single-{log_log}.png"));
             line_plot(&path, "One point", "x", "y", &single, log_log).unwrap();
             assert_png(&path);
         }
+
+        let constant = vec![Curve {
+            label: "constant".into(),
+            points: (0..10).map(|i| (f64::from(i), 1e5)).collect(),
+            style: Style::Line,
+        }];
+        let constant_path = dir.join("constant.png");
+        line_plot(&constant_path, "Constant", "x", "p", &constant, false).unwrap();
+        assert_png(&constant_path);
+        clean_up(&dir);
     }
 
     #[test]
@@ -957,9 +1133,19 @@ mod tests {
         let walls: Vec<_> = (0..30).map(|i| (i as f64 * 0.01 - 0.05, -0.02)).collect();
         let body = vec![vec![(0.05, 0.25), (0.15, 0.25), (0.10, 0.30)]];
         let path = dir.join("tank.png");
-        particle_snapshot(&path, "t = 0.350 s", &fluid, "pressure (Pa)", None, &walls, &body, 0.01)
-            .unwrap();
+        particle_snapshot(
+            &path,
+            "t = 0.350 s",
+            &fluid,
+            "pressure (Pa)",
+            None,
+            &walls,
+            &body,
+            0.01,
+        )
+        .unwrap();
         assert_png(&path);
+        clean_up(&dir);
     }
 
     #[test]
@@ -975,26 +1161,85 @@ mod tests {
         particle_snapshot(&constant, "constant", &column, "p", None, &[], &[], 0.1).unwrap();
         assert_png(&constant);
         let flat_range = dir.join("flat-range.png");
-        particle_snapshot(&flat_range, "flat", &column, "p", Some((2.0, 2.0)), &[], &[], 0.1).unwrap();
+        particle_snapshot(
+            &flat_range,
+            "flat",
+            &column,
+            "p",
+            Some((2.0, 2.0)),
+            &[],
+            &[],
+            0.1,
+        )
+        .unwrap();
         assert_png(&flat_range);
+
+        let untitled = dir.join("untitled.png");
+        let line = vec![(0.0, 0.0, 1.0), (1.0, 0.0, 2.0)];
+        particle_snapshot(
+            &untitled,
+            "",
+            &line,
+            "",
+            Some((f64::NAN, 1.0)),
+            &[],
+            &[],
+            -1.0,
+        )
+        .unwrap();
+        assert_png(&untitled);
 
         let lone = dir.join("lone.png");
         let bad = [(1.0, 1.0, f64::NAN), (f64::NAN, 0.0, 1.0)];
         particle_snapshot(&lone, "lone", &bad, "p", None, &[], &[vec![]], f64::NAN).unwrap();
         assert_png(&lone);
+        clean_up(&dir);
     }
 
     #[test]
     fn snapshot_axes_have_equal_scales() {
-        for (w, h) in [(1.0, 0.5), (0.2, 3.0), (5.0, 0.01), (1.0, 1.0)] {
+        for (w, h) in [(1.0, 0.5), (0.2, 3.0), (5.0, 0.01), (1.0, 1.0), (3.2, 1.8)] {
             let frame = SnapshotFrame::fit(Span { lo: 0.0, hi: w }, Span { lo: 0.0, hi: h });
-            let plot_w = f64::from(SNAP_WIDTH - SNAP_BAR_STRIP - 2 * SNAP_MARGIN - SNAP_Y_LABELS);
-            let plot_h = f64::from(frame.height - SNAP_TITLE_HEIGHT - 2 * SNAP_MARGIN - SNAP_X_LABELS);
-            let (sx, sy) = ((plot_w - 1.0) / frame.x.width(), (plot_h - 1.0) / frame.y.width());
-            assert!((sx / sy - 1.0).abs() < 1e-9, "{w}x{h}: {sx} vs {sy} px/m");
             assert!((SNAP_HEIGHTS.0..=SNAP_HEIGHTS.1).contains(&frame.height));
             assert!(frame.x.width() >= w && frame.y.width() >= h);
+
+            // Build the real chart in memory and measure its pixels per metre.
+            let mut pixels = vec![0u8; (SNAP_WIDTH * frame.height * 3) as usize];
+            let root = BitMapBackend::with_buffer(&mut pixels, (SNAP_WIDTH, frame.height))
+                .into_drawing_area();
+            let (_, chart_area, _) = SnapshotFrame::regions(&root);
+            let chart = frame.particle_chart(&chart_area).unwrap();
+            assert_eq!(chart.plotting_area().dim_in_pixel().1, frame.plot_height);
+            let (x0, y0) = chart.backend_coord(&(frame.x.lo, frame.y.lo));
+            let (x1, y1) = chart.backend_coord(&(frame.x.hi, frame.y.hi));
+            let px_per_m_x = f64::from(x1 - x0) / frame.x.width();
+            let px_per_m_y = f64::from(y0 - y1) / frame.y.width();
+            assert!(
+                (px_per_m_x / px_per_m_y - 1.0).abs() < 1e-3,
+                "{w} x {h} m: {px_per_m_x} vs {px_per_m_y} px/m"
+            );
+            assert!((px_per_m_x / frame.px_per_m - 1.0).abs() < 1e-3);
         }
+    }
+
+    #[test]
+    fn tick_labels_are_tidy() {
+        let unit = linear_tick_formatter(
+            Span {
+                lo: -0.05,
+                hi: 1.05,
+            },
+            10,
+        );
+        assert_eq!(unit(&0.5), "0.5");
+        assert_eq!(unit(&-1e-17), "0.0");
+        let pressure = linear_tick_formatter(Span { lo: 9e4, hi: 1.1e6 }, 10);
+        assert_eq!(pressure(&1e6), "1.0e6");
+        assert_eq!(pressure(&5e5), "0.5e6");
+        assert_eq!(log_tick_label(&0.01), "0.01");
+        assert_eq!(log_tick_label(&2e-5), "2e-5");
+        let values = tick_values(Span { lo: 0.0, hi: 0.6 }, 8);
+        assert_eq!(values.len(), 7);
     }
 
     #[test]
@@ -1004,5 +1249,6 @@ mod tests {
         assert!(err.to_string().contains("plot.png"), "{err}");
         let not_png = scratch_dir("errors").join("plot.svg");
         assert!(particle_snapshot(&not_png, "t", &[], "p", None, &[], &[], 0.1).is_err());
+        clean_up(&scratch_dir("errors"));
     }
 }

@@ -81,7 +81,9 @@ fn positive(ctx: &NativeCallContext, v: &Dynamic, func: &str, arg: &str) -> Rhai
     if x <= 0.0 {
         return fail(
             ctx,
-            format!("{func}(): `{arg}` must be positive, got {x}{HINT}give {func} a value above zero"),
+            format!(
+                "{func}(): `{arg}` must be positive, got {x}{HINT}give {func} a value above zero"
+            ),
         );
     }
     Ok(x)
@@ -90,7 +92,10 @@ fn positive(ctx: &NativeCallContext, v: &Dynamic, func: &str, arg: &str) -> Rhai
 fn text(ctx: &NativeCallContext, v: &Dynamic, func: &str, arg: &str) -> RhaiResult<String> {
     match v.clone().into_string() {
         Ok(s) => Ok(s),
-        Err(t) => fail(ctx, format!("{func}(): `{arg}` must be a string, not a {t}")),
+        Err(t) => fail(
+            ctx,
+            format!("{func}(): `{arg}` must be a string, not a {t}"),
+        ),
     }
 }
 
@@ -138,7 +143,9 @@ fn from_dynamic(ctx: &NativeCallContext, name: &str, v: &Dynamic) -> RhaiResult<
     } else if let Ok(x) = v.as_bool() {
         Ok(ParamValue::Bool(x))
     } else if v.is_string() {
-        Ok(ParamValue::Text(v.clone().into_string().unwrap_or_default()))
+        Ok(ParamValue::Text(
+            v.clone().into_string().unwrap_or_default(),
+        ))
     } else {
         fail(
             ctx,
@@ -181,7 +188,7 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
                         fail(
                             &ctx,
                             format!(
-                                "--set {name}={raw}: {e}; param \"{name}\" takes a {} (default {default})",
+                                "--set {name}={raw}: {e}; param \"{name}\" takes {} (default {default})",
                                 default.type_name()
                             ),
                         )
@@ -200,11 +207,14 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
     );
 
     let s = b.clone();
-    engine.register_fn("spacing", move |ctx: NativeCallContext, dx: Dynamic| -> RhaiResult<()> {
-        let dx = positive(&ctx, &dx, "spacing", "dx")?;
-        with(&s, |b| b.dx = Some((dx, line_of(&ctx))));
-        Ok(())
-    });
+    engine.register_fn(
+        "spacing",
+        move |ctx: NativeCallContext, dx: Dynamic| -> RhaiResult<()> {
+            let dx = positive(&ctx, &dx, "spacing", "dx")?;
+            with(&s, |b| b.dx = Some((dx, line_of(&ctx))));
+            Ok(())
+        },
+    );
 
     let s = b.clone();
     let set_kernel = move |ctx: &NativeCallContext, name: &Dynamic, ratio: f64| -> RhaiResult<()> {
@@ -231,9 +241,10 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
         Ok(())
     };
     let k1 = set_kernel.clone();
-    engine.register_fn("kernel", move |ctx: NativeCallContext, name: Dynamic| -> RhaiResult<()> {
-        k1(&ctx, &name, 1.2)
-    });
+    engine.register_fn(
+        "kernel",
+        move |ctx: NativeCallContext, name: Dynamic| -> RhaiResult<()> { k1(&ctx, &name, 1.2) },
+    );
     engine.register_fn(
         "kernel",
         move |ctx: NativeCallContext, name: Dynamic, ratio: Dynamic| -> RhaiResult<()> {
@@ -243,26 +254,38 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
     );
 
     let s = b.clone();
-    engine.register_fn("density", move |ctx: NativeCallContext, rho0: Dynamic| -> RhaiResult<()> {
-        let rho0 = positive(&ctx, &rho0, "density", "rho0")?;
-        with(&s, |b| b.fluid.rho0 = rho0);
-        Ok(())
-    });
+    engine.register_fn(
+        "density",
+        move |ctx: NativeCallContext, rho0: Dynamic| -> RhaiResult<()> {
+            let rho0 = positive(&ctx, &rho0, "density", "rho0")?;
+            with(&s, |b| b.fluid.rho0 = rho0);
+            Ok(())
+        },
+    );
     let s = b.clone();
-    engine.register_fn("sound_speed", move |ctx: NativeCallContext, c: Dynamic| -> RhaiResult<()> {
-        let c = positive(&ctx, &c, "sound_speed", "c")?;
-        with(&s, |b| b.fluid.c = c);
-        Ok(())
-    });
+    engine.register_fn(
+        "sound_speed",
+        move |ctx: NativeCallContext, c: Dynamic| -> RhaiResult<()> {
+            let c = positive(&ctx, &c, "sound_speed", "c")?;
+            with(&s, |b| b.fluid.c = c);
+            Ok(())
+        },
+    );
     let s = b.clone();
-    engine.register_fn("viscosity", move |ctx: NativeCallContext, mu: Dynamic| -> RhaiResult<()> {
-        let mu = num(&ctx, &mu, "viscosity", "mu")?;
-        if mu < 0.0 {
-            return fail(&ctx, format!("viscosity(): mu must not be negative, got {mu}"));
-        }
-        with(&s, |b| b.fluid.mu = mu);
-        Ok(())
-    });
+    engine.register_fn(
+        "viscosity",
+        move |ctx: NativeCallContext, mu: Dynamic| -> RhaiResult<()> {
+            let mu = num(&ctx, &mu, "viscosity", "mu")?;
+            if mu < 0.0 {
+                return fail(
+                    &ctx,
+                    format!("viscosity(): mu must not be negative, got {mu}"),
+                );
+            }
+            with(&s, |b| b.fluid.mu = mu);
+            Ok(())
+        },
+    );
     let s = b.clone();
     engine.register_fn(
         "gravity",
@@ -274,17 +297,23 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
         },
     );
     let s = b.clone();
-    engine.register_fn("eos", move |ctx: NativeCallContext, name: Dynamic| -> RhaiResult<()> {
-        let name = text(&ctx, &name, "eos", "name")?;
-        let Some(eos) = Eos::from_name(&name) else {
-            return fail(
-                &ctx,
-                format!("eos(): unknown equation of state \"{name}\"; known: {}", Eos::NAMES.join(", ")),
-            );
-        };
-        with(&s, |b| b.fluid.eos = eos);
-        Ok(())
-    });
+    engine.register_fn(
+        "eos",
+        move |ctx: NativeCallContext, name: Dynamic| -> RhaiResult<()> {
+            let name = text(&ctx, &name, "eos", "name")?;
+            let Some(eos) = Eos::from_name(&name) else {
+                return fail(
+                    &ctx,
+                    format!(
+                        "eos(): unknown equation of state \"{name}\"; known: {}",
+                        Eos::NAMES.join(", ")
+                    ),
+                );
+            };
+            with(&s, |b| b.fluid.eos = eos);
+            Ok(())
+        },
+    );
 
     let s = b.clone();
     engine.register_fn(
@@ -295,7 +324,10 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
             let line = line_of(&ctx);
             with(&s, |b| {
                 if b.tank.is_some() {
-                    return fail(&ctx, "tank(): a scene has one tank; this is the second".into());
+                    return fail(
+                        &ctx,
+                        "tank(): a scene has one tank; this is the second".into(),
+                    );
                 }
                 b.tank = Some(Tank {
                     width,
@@ -339,9 +371,12 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
     let b4 = add_block.clone();
     engine.register_fn(
         "fluid_block",
-        move |ctx: NativeCallContext, x0: Dynamic, y0: Dynamic, x1: Dynamic, y1: Dynamic| -> RhaiResult<()> {
-            b4(&ctx, [&x0, &y0, &x1, &y1], None)
-        },
+        move |ctx: NativeCallContext,
+              x0: Dynamic,
+              y0: Dynamic,
+              x1: Dynamic,
+              y1: Dynamic|
+              -> RhaiResult<()> { b4(&ctx, [&x0, &y0, &x1, &y1], None) },
     );
     engine.register_fn(
         "fluid_block",
@@ -350,33 +385,46 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
               y0: Dynamic,
               x1: Dynamic,
               y1: Dynamic,
-              surface: Dynamic| -> RhaiResult<()> { add_block(&ctx, [&x0, &y0, &x1, &y1], Some(&surface)) },
+              surface: Dynamic|
+              -> RhaiResult<()> { add_block(&ctx, [&x0, &y0, &x1, &y1], Some(&surface)) },
     );
 
     let s = b.clone();
-    engine.register_fn("run_until", move |ctx: NativeCallContext, t: Dynamic| -> RhaiResult<()> {
-        let t = num(&ctx, &t, "run_until", "t_end")?;
-        with(&s, |b| b.t_end = Some(t));
-        Ok(())
-    });
+    engine.register_fn(
+        "run_until",
+        move |ctx: NativeCallContext, t: Dynamic| -> RhaiResult<()> {
+            let t = num(&ctx, &t, "run_until", "t_end")?;
+            with(&s, |b| b.t_end = Some(t));
+            Ok(())
+        },
+    );
     let s = b.clone();
-    engine.register_fn("time_origin", move |ctx: NativeCallContext, t: Dynamic| -> RhaiResult<()> {
-        let t = num(&ctx, &t, "time_origin", "t0")?;
-        with(&s, |b| b.time_origin = t);
-        Ok(())
-    });
+    engine.register_fn(
+        "time_origin",
+        move |ctx: NativeCallContext, t: Dynamic| -> RhaiResult<()> {
+            let t = num(&ctx, &t, "time_origin", "t0")?;
+            with(&s, |b| b.time_origin = t);
+            Ok(())
+        },
+    );
     let s = b.clone();
-    engine.register_fn("output_every", move |ctx: NativeCallContext, dt: Dynamic| -> RhaiResult<()> {
-        let dt = positive(&ctx, &dt, "output_every", "interval")?;
-        with(&s, |b| b.output_every = Some(dt));
-        Ok(())
-    });
+    engine.register_fn(
+        "output_every",
+        move |ctx: NativeCallContext, dt: Dynamic| -> RhaiResult<()> {
+            let dt = positive(&ctx, &dt, "output_every", "interval")?;
+            with(&s, |b| b.output_every = Some(dt));
+            Ok(())
+        },
+    );
     let s = b.clone();
-    engine.register_fn("cfl", move |ctx: NativeCallContext, n: Dynamic| -> RhaiResult<()> {
-        let n = positive(&ctx, &n, "cfl", "number")?;
-        with(&s, |b| b.cfl = Some(n));
-        Ok(())
-    });
+    engine.register_fn(
+        "cfl",
+        move |ctx: NativeCallContext, n: Dynamic| -> RhaiResult<()> {
+            let n = positive(&ctx, &n, "cfl", "number")?;
+            with(&s, |b| b.cfl = Some(n));
+            Ok(())
+        },
+    );
     let s = b.clone();
     engine.register_fn(
         "snapshots",
@@ -426,11 +474,14 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
     );
 
     let s = b.clone();
-    engine.register_fn("compare", move |ctx: NativeCallContext, spec: rhai::Map| -> RhaiResult<()> {
-        let c = comparison(&ctx, &spec, &dir)?;
-        with(&s, |b| b.comparisons.push(c));
-        Ok(())
-    });
+    engine.register_fn(
+        "compare",
+        move |ctx: NativeCallContext, spec: rhai::Map| -> RhaiResult<()> {
+            let c = comparison(&ctx, &spec, &dir)?;
+            with(&s, |b| b.comparisons.push(c));
+            Ok(())
+        },
+    );
 
     let s = b.clone();
     engine.register_fn(
@@ -444,7 +495,12 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
     let s = b.clone();
     engine.register_fn(
         "domain",
-        move |ctx: NativeCallContext, x0: Dynamic, y0: Dynamic, x1: Dynamic, y1: Dynamic| -> RhaiResult<()> {
+        move |ctx: NativeCallContext,
+              x0: Dynamic,
+              y0: Dynamic,
+              x1: Dynamic,
+              y1: Dynamic|
+              -> RhaiResult<()> {
             let d = [
                 num(&ctx, &x0, "domain", "x0")?,
                 num(&ctx, &y0, "domain", "y0")?,
@@ -481,7 +537,10 @@ fn comparison(ctx: &NativeCallContext, spec: &rhai::Map, dir: &Path) -> RhaiResu
                 .unwrap_or_default();
             return fail(
                 ctx,
-                format!("compare(): unknown key `{key}`{near}; keys: {}", COMPARE_KEYS.join(", ")),
+                format!(
+                    "compare(): unknown key `{key}`{near}; keys: {}",
+                    COMPARE_KEYS.join(", ")
+                ),
             );
         }
     }
@@ -500,7 +559,10 @@ fn comparison(ctx: &NativeCallContext, spec: &rhai::Map, dir: &Path) -> RhaiResu
         None => "reference".into(),
     };
     if axes != "reference" && axes != "si" {
-        return fail(ctx, format!("compare(): axes must be \"reference\" or \"si\", not \"{axes}\""));
+        return fail(
+            ctx,
+            format!("compare(): axes must be \"reference\" or \"si\", not \"{axes}\""),
+        );
     }
     Ok(Comparison {
         quantity: need("quantity")?,
@@ -578,10 +640,7 @@ pub fn load(path: &Path, overrides: &Overrides) -> Result<Scene, InputError> {
 /// Runs a scene script given as text; `path` names it in errors and anchors
 /// relative file names (reference data) to its folder.
 pub fn load_source(source: &str, path: &Path, overrides: &Overrides) -> Result<Scene, InputError> {
-    let dir = path
-        .parent()
-        .map(Path::to_path_buf)
-        .unwrap_or_default();
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let builder: Shared = Arc::new(Mutex::new(Builder {
         overrides: overrides.clone(),
         ..Builder::default()
@@ -590,12 +649,13 @@ pub fn load_source(source: &str, path: &Path, overrides: &Overrides) -> Result<S
     register(&mut engine, &builder, dir);
     let ast = engine.compile(source).map_err(|e| {
         let pos: Position = e.position();
-        InputError::new(path, format!("syntax error: {}", strip_position(&e.to_string())))
-            .at(pos.line(), pos.position())
+        InputError::new(
+            path,
+            format!("syntax error: {}", strip_position(&e.to_string())),
+        )
+        .at(pos.line(), pos.position())
     })?;
-    engine
-        .run_ast(&ast)
-        .map_err(|e| script_error(path, &e))?;
+    engine.run_ast(&ast).map_err(|e| script_error(path, &e))?;
     drop(engine);
     let b = Arc::try_unwrap(builder)
         .map(|m| m.into_inner().unwrap_or_else(|p| p.into_inner()))

@@ -299,15 +299,16 @@ impl Scene {
             ));
         }
         for (i, &t) in self.run.snapshots.iter().enumerate() {
-            if !(t >= self.run.time_origin && t <= self.run.t_end) {
+            // Snapshots after t_end are allowed (a shorter run via --set
+            // t_end skips them; `check` says so), before the start are not.
+            if t.is_nan() || t < self.run.time_origin {
                 return Err(fail(
                     &format!(
-                        "snapshot {} at t = {t} s lies outside the run [{}, {}] s",
+                        "snapshot {} at t = {t} s is before the start of the run ({} s)",
                         i + 1,
-                        self.run.time_origin,
-                        self.run.t_end
+                        self.run.time_origin
                     ),
-                    "list snapshot times between the time origin and t_end",
+                    "list snapshot times from the time origin on",
                 ));
             }
         }

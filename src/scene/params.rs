@@ -15,10 +15,10 @@ pub enum ParamValue {
 impl ParamValue {
     pub fn type_name(&self) -> &'static str {
         match self {
-            ParamValue::Float(_) => "number",
-            ParamValue::Int(_) => "integer",
-            ParamValue::Bool(_) => "boolean",
-            ParamValue::Text(_) => "string",
+            ParamValue::Float(_) => "a number",
+            ParamValue::Int(_) => "an integer",
+            ParamValue::Bool(_) => "a boolean",
+            ParamValue::Text(_) => "a string",
         }
     }
 

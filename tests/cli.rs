@@ -1,0 +1,352 @@
+//! The command line against bad input: every mistake in a scene script or on
+//! the command line must stop `splashdown` with exit status 2 and a message
+//! `FILE:LINE[:COL]: error: ...` that points at the statement to change.
+//!
+//! Each test writes one scene into a fresh temporary folder, built from the
+//! valid `BASE` scene with one line changed, and runs the real binary.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use tempfile::TempDir;
+
+/// A small valid scene: still water in a tank. Tests replace one line
+/// (numbered from 1, as in error messages).
+const BASE: [&str; 9] = [
+    "// Still water in a small tank; each test changes one line.",
+    "spacing(param(\"dx\", 0.02));",
+    "density(param(\"rho0\", 1000.0));",
+    "gravity(0.0, -9.81);",
+    "sound_speed(20.0);",
+    "tank(0.4, 0.3);",
+    "fluid_block(0.0, 0.0, 0.2, 0.2);",
+    "run_until(param(\"t_end\", 0.01));",
+    "probe(\"front\");",
+];
+
+/// The base scene with line `line` replaced by `text`
+/// (`line` one past the end appends it).
+fn scene_with(line: usize, text: &str) -> String {
+    let mut lines: Vec<&str> = BASE.to_vec();
+    assert!(
+        (1..=BASE.len() + 1).contains(&line),
+        "no line {line} to change"
+    );
+    if line == BASE.len() + 1 {
+        lines.push(text);
+    } else {
+        lines[line - 1] = text;
+    }
+    lines.join("\n") + "\n"
+}
+
+fn base_scene() -> String {
+    BASE.join("\n") + "\n"
+}
+
+/// A temporary folder holding one scene script, `bad.rhai`.
+struct Scene {
+    dir: TempDir,
+    path: PathBuf,
+}
+
+fn write_scene(source: &str) -> Scene {
+    let dir = tempfile::tempdir().expect("temporary folder");
+    let path = dir.path().join("bad.rhai");
+    std::fs::write(&path, source).expect("write the scene");
+    Scene { dir, path }
+}
+
+fn splashdown(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_splashdown"))
+        .args(args)
+        .output()
+        .expect("start splashdown")
+}
+
+fn check(path: &Path, extra: &[&str]) -> Output {
+    let mut args = vec!["check", path.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    splashdown(&args)
+}
+
+/// `run` with `--out` inside the scene's temporary folder.
+fn run(scene: &Scene, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "run",
+        scene.path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--threads",
+        "1",
+    ];
+    args.extend_from_slice(extra);
+    splashdown(&args)
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// Exit status 2 and a message naming `path` and containing every word of
+/// `words`; returns the message.
+fn assert_input_error(out: &Output, path: &Path, words: &[&str]) -> String {
+    let err = stderr(out);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "expected exit status 2 for bad input, got {:?}\nstderr:\n{err}",
+        out.status
+    );
+    assert!(
+        err.contains(&format!("{}", path.display())),
+        "stderr does not name the script {}:\n{err}",
+        path.display()
+    );
+    assert!(err.contains("error:"), "no `error:` in stderr:\n{err}");
+    for w in words {
+        assert!(err.contains(w), "stderr does not mention {w:?}:\n{err}");
+    }
+    err
+}
+
+/// As `assert_input_error`, and the message is placed at `line` of `path`
+/// (`FILE:LINE:` or `FILE:LINE:COL:`).
+fn assert_error_at(out: &Output, path: &Path, line: usize, words: &[&str]) -> String {
+    let err = assert_input_error(out, path, words);
+    let place = format!("{}:{line}:", path.display());
+    assert!(
+        err.starts_with(&place),
+        "the message does not start at {place}\nstderr:\n{err}"
+    );
+    err
+}
+
+// ---------------------------------------------------------------------------
+// Positive controls
+
+#[test]
+fn valid_scene_passes_check_and_prints_particle_counts() {
+    let s = write_scene(&base_scene());
+    let out = check(&s.path, &[]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "check failed: {:?}\nstderr:\n{}",
+        out.status,
+        stderr(&out)
+    );
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("particles"))
+        .unwrap_or_else(|| panic!("no particle counts in:\n{stdout}"));
+    // 0.2 m x 0.2 m of fluid at dx = 0.02 m: 10 x 10 particles.
+    assert!(line.contains("fluid 100,"), "unexpected counts: {line}");
+    let wall: usize = line
+        .split("wall ")
+        .nth(1)
+        .and_then(|rest| rest.split(',').next())
+        .and_then(|n| n.trim().parse().ok())
+        .unwrap_or_else(|| panic!("no wall count in: {line}"));
+    assert!(wall > 0, "the tank has no wall particles: {line}");
+}
+
+#[test]
+fn valid_scene_runs_and_writes_outputs() {
+    let s = write_scene(&base_scene());
+    let out_dir = s.dir.path().join("out");
+    let out = run(&s, &out_dir, &[]);
+    assert!(
+        out.status.success(),
+        "run failed: {:?}\nstderr:\n{}",
+        out.status,
+        stderr(&out)
+    );
+    assert!(
+        out_dir.join("summary.json").is_file(),
+        "no summary.json written"
+    );
+}
+
+// ---------------------------------------------------------------------------
+// Mistakes in the script
+
+#[test]
+fn syntax_error_names_its_line() {
+    let s = write_scene(&scene_with(4, "gravity(0.0, -9.81;"));
+    assert_error_at(&check(&s.path, &[]), &s.path, 4, &["syntax error"]);
+}
+
+#[test]
+fn unknown_function_suggests_the_nearest_name() {
+    let s = write_scene(&scene_with(6, "tnak(0.4, 0.3);"));
+    let err = assert_error_at(
+        &check(&s.path, &[]),
+        &s.path,
+        6,
+        &["unknown function", "tnak"],
+    );
+    assert!(err.contains("hint:"), "no hint:\n{err}");
+    assert!(err.contains("`tank`"), "does not suggest tank:\n{err}");
+}
+
+#[test]
+fn wrong_argument_type_names_the_argument() {
+    let s = write_scene(&scene_with(2, "spacing(\"fine\");"));
+    assert_error_at(
+        &check(&s.path, &[]),
+        &s.path,
+        2,
+        &["spacing", "must be a number", "string"],
+    );
+}
+
+#[test]
+fn zero_spacing_is_refused() {
+    let s = write_scene(&scene_with(2, "spacing(0.0);"));
+    assert_error_at(&check(&s.path, &[]), &s.path, 2, &["spacing", "positive"]);
+}
+
+#[test]
+fn negative_spacing_from_set_names_the_spacing_line() {
+    // Line 2 is `spacing(param("dx", 0.02));`: the value comes from the
+    // command line, the error from the statement that uses it.
+    let s = write_scene(&base_scene());
+    let out = check(&s.path, &["--set", "dx=-0.01"]);
+    assert_error_at(&out, &s.path, 2, &["spacing", "positive", "-0.01"]);
+}
+
+#[test]
+fn negative_spacing_from_set_via_a_variable_names_the_spacing_line() {
+    // Declared on one line, used on the next: the error is at the use.
+    let source = scene_with(2, "let dx = param(\"dx\", 0.01);").replacen(
+        "density(",
+        "spacing(dx);\ndensity(",
+        1,
+    );
+    let s = write_scene(&source);
+    let out = check(&s.path, &["--set", "dx=-0.01"]);
+    assert_error_at(&out, &s.path, 3, &["spacing", "positive"]);
+}
+
+#[test]
+fn fluid_block_outside_the_tank_names_the_block_line() {
+    let s = write_scene(&scene_with(7, "fluid_block(0.0, 0.0, 0.5, 0.2);"));
+    assert_error_at(
+        &check(&s.path, &[]),
+        &s.path,
+        7,
+        &["fluid_block", "not inside the tank"],
+    );
+}
+
+#[test]
+fn missing_reference_file_names_the_compare_line_and_the_file() {
+    let compare = "compare(#{ quantity: \"front\", file: \"no_such_reference.csv\", \
+                   t_column: \"t\", value_column: \"front\" });";
+    let s = write_scene(&scene_with(BASE.len() + 1, compare));
+    let err = assert_error_at(
+        &check(&s.path, &[]),
+        &s.path,
+        BASE.len() + 1,
+        &["no_such_reference.csv", "cannot be read"],
+    );
+    // The file is looked for next to the script.
+    let expected = s.dir.path().join("no_such_reference.csv");
+    assert!(
+        err.contains(&format!("{}", expected.display())),
+        "the reference is not resolved against the script's folder:\n{err}"
+    );
+}
+
+// ---------------------------------------------------------------------------
+// Mistakes on the command line
+
+#[test]
+fn unknown_set_name_suggests_a_declared_one() {
+    let s = write_scene(&base_scene());
+    let out = check(&s.path, &["--set", "t_edn=0.02"]);
+    let err = assert_input_error(&out, &s.path, &["t_edn", "no parameter"]);
+    assert!(
+        err.contains("did you mean `t_end`?"),
+        "no suggestion:\n{err}"
+    );
+}
+
+#[test]
+fn set_value_of_the_wrong_type_is_refused() {
+    let s = write_scene(&base_scene());
+    let out = check(&s.path, &["--set", "dx=abc"]);
+    // Placed at the param("dx", ...) declaration, line 2.
+    assert_error_at(&out, &s.path, 2, &["dx=abc", "not a number"]);
+}
+
+#[test]
+fn missing_scene_file_is_refused() {
+    let dir = tempfile::tempdir().expect("temporary folder");
+    let path = dir.path().join("nowhere.rhai");
+    assert_input_error(&check(&path, &[]), &path, &["cannot read"]);
+}
+
+// ---------------------------------------------------------------------------
+// `run` refuses bad input before it runs (no output folder is made)
+
+#[test]
+fn run_refuses_a_fluid_block_outside_the_tank() {
+    let s = write_scene(&scene_with(7, "fluid_block(-0.1, 0.0, 0.2, 0.2);"));
+    let out_dir = s.dir.path().join("out");
+    let out = run(&s, &out_dir, &[]);
+    assert_error_at(&out, &s.path, 7, &["not inside the tank"]);
+    assert!(
+        !out_dir.exists(),
+        "run made {} before refusing",
+        out_dir.display()
+    );
+}
+
+#[test]
+fn run_refuses_a_negative_spacing_from_set() {
+    let s = write_scene(&base_scene());
+    let out_dir = s.dir.path().join("out");
+    let out = run(&s, &out_dir, &["--set", "dx=-0.01"]);
+    assert_error_at(&out, &s.path, 2, &["spacing", "positive"]);
+    assert!(
+        !out_dir.exists(),
+        "run made {} before refusing",
+        out_dir.display()
+    );
+}
+
+#[test]
+fn run_refuses_an_unknown_function() {
+    let s = write_scene(&scene_with(9, "probee(\"front\");"));
+    let out_dir = s.dir.path().join("out");
+    let out = run(&s, &out_dir, &[]);
+    let err = assert_error_at(&out, &s.path, 9, &["unknown function", "probee"]);
+    assert!(err.contains("`probe`"), "does not suggest probe:\n{err}");
+    assert!(
+        !out_dir.exists(),
+        "run made {} before refusing",
+        out_dir.display()
+    );
+}
+
+#[test]
+fn run_refuses_a_missing_scene_file() {
+    let dir = tempfile::tempdir().expect("temporary folder");
+    let path = dir.path().join("nowhere.rhai");
+    let out_dir = dir.path().join("out");
+    let out = splashdown(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_input_error(&out, &path, &["cannot read"]);
+    assert!(
+        !out_dir.exists(),
+        "run made {} before refusing",
+        out_dir.display()
+    );
+}

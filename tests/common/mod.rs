@@ -1,0 +1,44 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use splashdown::run::{self, Outcome, RunOptions};
+use splashdown::scene::{self, params::Overrides};
+use splashdown::Scene;
+use std::path::{Path, PathBuf};
+
+pub fn scenario(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(name)
+}
+
+pub fn load(name: &str, set: &[(&str, &str)]) -> Scene {
+    let overrides: Overrides = set
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    scene::load(&scenario(name), &overrides).unwrap_or_else(|e| panic!("{e}"))
+}
+
+pub fn run_in(scene: &Scene, dir: &Path) -> Outcome {
+    run::run(
+        scene,
+        &RunOptions {
+            out: dir.to_path_buf(),
+            progress: false,
+        },
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A snapshot CSV's rows: (kind, x, y, vx, vy, rho, p).
+pub fn read_snapshot(path: &Path) -> Vec<(String, [f64; 6])> {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    r.records()
+        .map(|rec| {
+            let rec = rec.unwrap();
+            let f = |i: usize| rec[i].parse::<f64>().unwrap();
+            (rec[1].to_string(), [f(2), f(3), f(4), f(5), f(6), f(7)])
+        })
+        .collect()
+}

@@ -1,0 +1,119 @@
+//! The cell-grid neighbour search against brute force.
+
+use splashdown::dim::Vector;
+use splashdown::neighbours::Grid;
+use std::collections::BTreeSet;
+
+/// A small deterministic generator (no external crate): uniform in [0, 1).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn pairs_by_grid(pos: &[Vector], radius: f64) -> (Vec<Vector>, BTreeSet<(usize, usize)>) {
+    let (grid, order) = Grid::build(pos, radius);
+    let sorted: Vec<Vector> = order.iter().map(|&i| pos[i as usize]).collect();
+    let mut pairs = BTreeSet::new();
+    for a in 0..sorted.len() {
+        for range in grid.candidates(a) {
+            for b in range {
+                if (sorted[a] - sorted[b]).norm_squared() < radius * radius {
+                    // report by original index, so both searches compare alike
+                    pairs.insert((order[a] as usize, order[b] as usize));
+                }
+            }
+        }
+    }
+    (sorted, pairs)
+}
+
+fn pairs_brute(pos: &[Vector], radius: f64) -> BTreeSet<(usize, usize)> {
+    let mut pairs = BTreeSet::new();
+    for a in 0..pos.len() {
+        for b in 0..pos.len() {
+            if (pos[a] - pos[b]).norm_squared() < radius * radius {
+                pairs.insert((a, b));
+            }
+        }
+    }
+    pairs
+}
+
+#[test]
+fn random_points_match_brute_force() {
+    let mut rng = Lcg(42);
+    let radius = 0.1;
+    let mut pos: Vec<Vector> = (0..1500)
+        .map(|_| Vector::new(rng.next() * 1.3 - 0.2, rng.next() * 0.7 + 0.05))
+        .collect();
+    // Points on cell edges and corners (multiples of the radius from the
+    // first point's cell origin), and pairs exactly one radius apart.
+    let x0 = pos.iter().map(|p| p.x).fold(f64::MAX, f64::min);
+    let y0 = pos.iter().map(|p| p.y).fold(f64::MAX, f64::min);
+    for i in 0..12 {
+        for j in 0..6 {
+            pos.push(Vector::new(x0 + i as f64 * radius, y0 + j as f64 * radius));
+        }
+    }
+    pos.push(Vector::new(0.5, 0.5));
+    pos.push(Vector::new(0.5 + radius, 0.5));
+    let (_, grid_pairs) = pairs_by_grid(&pos, radius);
+    let brute = pairs_brute(&pos, radius);
+    assert_eq!(grid_pairs, brute);
+    assert!(
+        brute.len() > 10 * pos.len(),
+        "the test should have many pairs"
+    );
+}
+
+#[test]
+fn clustered_and_degenerate_sets() {
+    let radius = 0.05;
+    // all points in one line (a grid one cell high), and duplicates
+    let line: Vec<Vector> = (0..300)
+        .map(|i| Vector::new(i as f64 * 0.01, 0.0))
+        .collect();
+    assert_eq!(pairs_by_grid(&line, radius).1, pairs_brute(&line, radius));
+    let dupes = vec![Vector::new(0.3, 0.3); 20];
+    assert_eq!(pairs_by_grid(&dupes, radius).1.len(), 400);
+    let one = vec![Vector::new(1.0, -2.0)];
+    assert_eq!(pairs_by_grid(&one, radius).1.len(), 1);
+    assert!(pairs_by_grid(&[], radius).1.is_empty());
+}
+
+#[test]
+fn order_is_a_stable_counting_sort() {
+    let mut rng = Lcg(7);
+    let pos: Vec<Vector> = (0..500)
+        .map(|_| Vector::new(rng.next(), rng.next()))
+        .collect();
+    let (grid, order) = Grid::build(&pos, 0.1);
+    let mut seen = vec![false; pos.len()];
+    for &i in &order {
+        assert!(!seen[i as usize], "the order is a permutation");
+        seen[i as usize] = true;
+    }
+    // Within a cell the original order is kept.
+    let (ncx, _) = grid.shape();
+    let cell = |p: &Vector| ((p.y / 0.1) as usize) * ncx + (p.x / 0.1) as usize;
+    let _ = cell;
+    for w in order.windows(2) {
+        let (a, b) = (&pos[w[0] as usize], &pos[w[1] as usize]);
+        let lo = Vector::new(
+            pos.iter().map(|p| p.x).fold(f64::MAX, f64::min),
+            pos.iter().map(|p| p.y).fold(f64::MAX, f64::min),
+        );
+        let c = |p: &Vector| {
+            let cx = ((p.x - lo.x) / 0.1) as usize;
+            let cy = ((p.y - lo.y) / 0.1) as usize;
+            cy * ncx + cx
+        };
+        assert!(c(a) < c(b) || (c(a) == c(b) && w[0] < w[1]));
+    }
+}
