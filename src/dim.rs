@@ -10,12 +10,6 @@ pub const DIM: usize = 2;
 /// A position, velocity or acceleration.
 pub type Vector = nalgebra::Vector2<f64>;
 
-/// The zero vector.
-#[inline(always)]
-pub fn zero() -> Vector {
-    Vector::zeros()
-}
-
 /// The z component of the 2D cross product a x b (a torque about z).
 #[inline(always)]
 pub fn cross(a: &Vector, b: &Vector) -> f64 {

@@ -5,9 +5,6 @@ use crate::particles::Kind;
 use crate::scene::{Probe, Scene};
 use crate::simulation::Simulation;
 
-/// The columns every scene writes, before its probes'.
-pub const BASE_COLUMNS: [&str; 4] = ["t", "dt", "kinetic_energy", "max_density_deviation"];
-
 /// The header of `series.csv` for a scene.
 pub fn columns(scene: &Scene) -> Vec<String> {
     scene.series_columns()

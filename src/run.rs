@@ -204,12 +204,12 @@ fn compare(
     outputs: &mut Vec<String>,
 ) -> Result<Vec<ErrorEntry>, Error> {
     let mut errors = Vec::new();
-    let mut quantities: Vec<&str> = scene
-        .comparisons
-        .iter()
-        .map(|c| c.quantity.as_str())
-        .collect();
-    quantities.dedup();
+    let mut quantities: Vec<&str> = Vec::new();
+    for c in &scene.comparisons {
+        if !quantities.contains(&c.quantity.as_str()) {
+            quantities.push(&c.quantity);
+        }
+    }
     for q in quantities {
         let Some(run) = series.column(q) else {
             continue;

@@ -90,6 +90,25 @@ fn derivative_matches_finite_difference() {
     }
 }
 
+#[test]
+fn squared_distance_form_equals_the_radial_form() {
+    let h = 0.013;
+    let (g, w, c) = kernels(h);
+    for i in 0..400 {
+        let r = i as f64 * 3.2 * h / 400.0;
+        for (a, b) in [
+            (g.grad_factor(r), g.grad_factor_sq(r * r)),
+            (w.grad_factor(r), w.grad_factor_sq(r * r)),
+            (c.grad_factor(r), c.grad_factor_sq(r * r)),
+        ] {
+            assert!(
+                (a - b).abs() <= 1e-12 * a.abs().max(1.0),
+                "r = {r}: {a} vs {b}"
+            );
+        }
+    }
+}
+
 /// sum_b V_b grad_a W_ab = 0 and sum_b V_b (x_b - x_a) (x) grad_a W_ab = I
 /// at an interior lattice point: the SPH gradient of a constant vanishes
 /// and that of a linear field is exact.

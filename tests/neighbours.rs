@@ -101,14 +101,12 @@ fn order_is_a_stable_counting_sort() {
     }
     // Within a cell the original order is kept.
     let (ncx, _) = grid.shape();
-    let cell = |p: &Vector| ((p.y / 0.1) as usize) * ncx + (p.x / 0.1) as usize;
-    let _ = cell;
+    let lo = Vector::new(
+        pos.iter().map(|p| p.x).fold(f64::MAX, f64::min),
+        pos.iter().map(|p| p.y).fold(f64::MAX, f64::min),
+    );
     for w in order.windows(2) {
         let (a, b) = (&pos[w[0] as usize], &pos[w[1] as usize]);
-        let lo = Vector::new(
-            pos.iter().map(|p| p.x).fold(f64::MAX, f64::min),
-            pos.iter().map(|p| p.y).fold(f64::MAX, f64::min),
-        );
         let c = |p: &Vector| {
             let cx = ((p.x - lo.x) / 0.1) as usize;
             let cy = ((p.y - lo.y) / 0.1) as usize;
