@@ -140,19 +140,12 @@ fn continuity<K: Kernel>(k: &K, pl: &Pipeline, ps: &mut Particles, grid: &Grid) 
         .enumerate()
         .with_min_len(CHUNK)
         .for_each(|(a, drho)| {
-            let (xa, va) = (pos[a], vel[a]);
+            let va = vel[a];
             let mut sum = 0.0;
-            for range in grid.candidates(a) {
-                for b in range {
-                    let r_ab = xa - pos[b];
-                    let r2 = r_ab.norm_squared();
-                    if r2 >= support2 {
-                        continue;
-                    }
-                    let grad = r_ab * k.grad_factor_sq(r2);
-                    sum += continuity::density_rate(mass[b], &(va - vel[b]), &grad);
-                }
-            }
+            grid.for_each_neighbour(a, pos, support2, |b, r_ab, r2| {
+                let grad = r_ab * k.grad_factor_sq(r2);
+                sum += continuity::density_rate(mass[b], &(va - vel[b]), &grad);
+            });
             *drho = sum;
         });
 }
@@ -177,26 +170,18 @@ fn momentum<K: Kernel, const VISCOUS: bool>(k: &K, pl: &Pipeline, ps: &mut Parti
                 *acc = Vector::zeros();
                 return;
             }
-            let (xa, va, rho_a, pa_rho2) = (pos[a], vel[a], rho[a], p_rho2[a]);
+            let (va, rho_a, pa_rho2) = (vel[a], rho[a], p_rho2[a]);
             let mut sum = Vector::zeros();
-            for range in grid.candidates(a) {
-                for b in range {
-                    let r_ab = xa - pos[b];
-                    let r2 = r_ab.norm_squared();
-                    if r2 >= support2 {
-                        continue;
-                    }
-                    let grad = r_ab * k.grad_factor_sq(r2);
-                    let m_b = mass[b];
-                    sum += momentum::pressure(m_b, pa_rho2, p_rho2[b], &grad);
-                    if VISCOUS {
-                        let u_ab = va - vel[b];
-                        sum += momentum::viscosity(
-                            mu, m_b, rho_a, rho[b], &r_ab, r2, eta2, &grad, &u_ab,
-                        );
-                    }
+            grid.for_each_neighbour(a, pos, support2, |b, r_ab, r2| {
+                let grad = r_ab * k.grad_factor_sq(r2);
+                let m_b = mass[b];
+                sum += momentum::pressure(m_b, pa_rho2, p_rho2[b], &grad);
+                if VISCOUS {
+                    let u_ab = va - vel[b];
+                    sum +=
+                        momentum::viscosity(mu, m_b, rho_a, rho[b], &r_ab, r2, eta2, &grad, &u_ab);
                 }
-            }
+            });
             if kind[a] == Kind::Fluid {
                 sum += g;
             }

@@ -172,6 +172,25 @@ fn sandboxed_engine() -> Engine {
     engine
 }
 
+/// Registers `name(value)`, a function that sets one positive number.
+fn register_positive(
+    engine: &mut Engine,
+    b: &Shared,
+    name: &'static str,
+    arg: &'static str,
+    set: fn(&mut Builder, f64, Line),
+) {
+    let s = b.clone();
+    engine.register_fn(
+        name,
+        move |ctx: NativeCallContext, v: Dynamic| -> RhaiResult<()> {
+            let v = positive(&ctx, &v, name, arg)?;
+            with(&s, |b| set(b, v, line_of(&ctx)));
+            Ok(())
+        },
+    );
+}
+
 fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
     let s = b.clone();
     engine.register_fn(
@@ -206,15 +225,9 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
         },
     );
 
-    let s = b.clone();
-    engine.register_fn(
-        "spacing",
-        move |ctx: NativeCallContext, dx: Dynamic| -> RhaiResult<()> {
-            let dx = positive(&ctx, &dx, "spacing", "dx")?;
-            with(&s, |b| b.dx = Some((dx, line_of(&ctx))));
-            Ok(())
-        },
-    );
+    register_positive(engine, b, "spacing", "dx", |b, dx, line| {
+        b.dx = Some((dx, line))
+    });
 
     let s = b.clone();
     let set_kernel = move |ctx: &NativeCallContext, name: &Dynamic, ratio: f64| -> RhaiResult<()> {
@@ -253,24 +266,8 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
         },
     );
 
-    let s = b.clone();
-    engine.register_fn(
-        "density",
-        move |ctx: NativeCallContext, rho0: Dynamic| -> RhaiResult<()> {
-            let rho0 = positive(&ctx, &rho0, "density", "rho0")?;
-            with(&s, |b| b.fluid.rho0 = rho0);
-            Ok(())
-        },
-    );
-    let s = b.clone();
-    engine.register_fn(
-        "sound_speed",
-        move |ctx: NativeCallContext, c: Dynamic| -> RhaiResult<()> {
-            let c = positive(&ctx, &c, "sound_speed", "c")?;
-            with(&s, |b| b.fluid.c = c);
-            Ok(())
-        },
-    );
+    register_positive(engine, b, "density", "rho0", |b, v, _| b.fluid.rho0 = v);
+    register_positive(engine, b, "sound_speed", "c", |b, v, _| b.fluid.c = v);
     let s = b.clone();
     engine.register_fn(
         "viscosity",
@@ -407,24 +404,10 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
             Ok(())
         },
     );
-    let s = b.clone();
-    engine.register_fn(
-        "output_every",
-        move |ctx: NativeCallContext, dt: Dynamic| -> RhaiResult<()> {
-            let dt = positive(&ctx, &dt, "output_every", "interval")?;
-            with(&s, |b| b.output_every = Some(dt));
-            Ok(())
-        },
-    );
-    let s = b.clone();
-    engine.register_fn(
-        "cfl",
-        move |ctx: NativeCallContext, n: Dynamic| -> RhaiResult<()> {
-            let n = positive(&ctx, &n, "cfl", "number")?;
-            with(&s, |b| b.cfl = Some(n));
-            Ok(())
-        },
-    );
+    register_positive(engine, b, "output_every", "interval", |b, v, _| {
+        b.output_every = Some(v)
+    });
+    register_positive(engine, b, "cfl", "number", |b, v, _| b.cfl = Some(v));
     let s = b.clone();
     engine.register_fn(
         "snapshots",
@@ -483,15 +466,9 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
         },
     );
 
-    let s = b.clone();
-    engine.register_fn(
-        "max_density_deviation",
-        move |ctx: NativeCallContext, limit: Dynamic| -> RhaiResult<()> {
-            let limit = positive(&ctx, &limit, "max_density_deviation", "limit")?;
-            with(&s, |b| b.health.max_density_deviation = limit);
-            Ok(())
-        },
-    );
+    register_positive(engine, b, "max_density_deviation", "limit", |b, v, _| {
+        b.health.max_density_deviation = v
+    });
     let s = b.clone();
     engine.register_fn(
         "domain",
