@@ -17,8 +17,6 @@ pub struct Reference {
     pub file: PathBuf,
     /// (t, value) in SI units, in file order.
     pub points: Vec<(f64, f64)>,
-    /// The same points on the file's own axes (T, V).
-    pub raw: Vec<(f64, f64)>,
     /// The file's `#` lines (its source).
     pub source: String,
 }
@@ -123,7 +121,6 @@ impl Reference {
             name: stem(&c.file),
             file: c.file.clone(),
             points,
-            raw,
             source,
         })
     }
