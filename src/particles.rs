@@ -38,7 +38,8 @@ pub struct Particles {
     pub vel: Vec<Vector>,
     /// Density (kg/m^3).
     pub rho: Vec<f64>,
-    /// Pressure (Pa), from the equation of state.
+    /// Pressure (Pa), from the equation of state at the current density
+    /// (written by the pipeline's eos pass, after the density update).
     pub p: Vec<f64>,
     /// Mass per unit span (kg/m).
     pub mass: Vec<f64>,

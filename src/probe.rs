@@ -5,11 +5,6 @@ use crate::particles::Kind;
 use crate::scene::{Probe, Scene};
 use crate::simulation::Simulation;
 
-/// The header of `series.csv` for a scene.
-pub fn columns(scene: &Scene) -> Vec<String> {
-    scene.series_columns()
-}
-
 /// One row of `series.csv`, in the order of `columns`. Its `dt` is the
 /// stability limit of the next step (steps are clipped to hit output instants).
 pub fn sample(scene: &Scene, sim: &Simulation) -> Vec<f64> {
@@ -45,13 +40,13 @@ fn measure(scene: &Scene, sim: &Simulation, probe: &Probe) -> f64 {
 
 /// Shepard-normalised SPH interpolation of the pressure over fluid particles:
 /// p(x) = sum_b V_b p_b W(x - x_b) / sum_b V_b W(x - x_b), V_b = m_b / rho_b,
-/// with p_b from the equation of state at the current density. A point with
+/// with p_b from the last equation-of-state pass (the densities of the end
+/// of the step: the second kick changes only velocities). A point with
 /// no fluid within the kernel's support is dry: gauge pressure 0.
 pub fn pressure_at(scene: &Scene, sim: &Simulation, x: Vector) -> f64 {
     let ps = &sim.particles;
     let (kernel, h) = (scene.kernel, scene.h());
     let support = sim.pipeline.support();
-    let f = &scene.fluid;
     let (mut num, mut den) = (0.0, 0.0);
     for range in sim.grid.candidates_of_point(&x) {
         for b in range {
@@ -63,7 +58,7 @@ pub fn pressure_at(scene: &Scene, sim: &Simulation, x: Vector) -> f64 {
                 continue;
             }
             let vw = ps.mass[b] / ps.rho[b] * kernel.w(h, r);
-            num += vw * f.eos.pressure(ps.rho[b], f.rho0, f.c);
+            num += vw * ps.p[b];
             den += vw;
         }
     }

@@ -34,7 +34,7 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
     let wall = Instant::now();
     let dir = &opts.out;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let mut series = SeriesWriter::create(&dir.join("series.csv"), probe::columns(scene))?;
+    let mut series = SeriesWriter::create(&dir.join("series.csv"), scene.series_columns())?;
     let mut outputs = vec!["series.csv".to_string()];
     let mut output_time = Duration::ZERO;
 

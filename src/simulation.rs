@@ -150,29 +150,30 @@ impl Simulation {
     fn check_positions(&mut self) -> Result<(), Unstable> {
         let t0 = Instant::now();
         let ps = &self.particles;
-        let result = if let Some(i) = health::first_non_finite(ps) {
-            Err(Unstable {
+        let result = match health::first_escaped(ps, &self.domain) {
+            None => Ok(()),
+            Some(i) if !ps.pos[i].iter().all(|x| x.is_finite()) => Err(Unstable {
                 reason: format!(
-                    "non-finite state of {} at {}",
-                    health::describe(ps, i),
+                    "non-finite position of {} particle {} at {}",
+                    ps.kind[i].name(),
+                    ps.id[i],
                     self.when()
                 ),
-            })
-        } else if let Some(i) = health::first_escaped(ps, &self.domain) {
-            let d = self.domain;
-            Err(Unstable {
-                reason: format!(
-                    "{} left the domain [{}, {}] x [{}, {}] m at {}",
-                    health::describe(ps, i),
-                    d[0],
-                    d[2],
-                    d[1],
-                    d[3],
-                    self.when()
-                ),
-            })
-        } else {
-            Ok(())
+            }),
+            Some(i) => {
+                let d = self.domain;
+                Err(Unstable {
+                    reason: format!(
+                        "{} left the domain [{}, {}] x [{}, {}] m at {}",
+                        health::describe(ps, i),
+                        d[0],
+                        d[2],
+                        d[1],
+                        d[3],
+                        self.when()
+                    ),
+                })
+            }
         };
         self.timings.health += t0.elapsed();
         result

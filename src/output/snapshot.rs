@@ -16,8 +16,6 @@ pub fn write(dir: &Path, scene: &Scene, sim: &Simulation) -> Result<Vec<PathBuf>
     let csv_path = dir.join(format!("{stem}.csv"));
     let png_path = dir.join(format!("{stem}.png"));
     let ps = &sim.particles;
-    let f = &scene.fluid;
-    let pressure = |i: usize| f.eos.pressure(ps.rho[i], f.rho0, f.c);
 
     let mut out = String::from("id,kind,x,y,vx,vy,rho,p\n");
     let mut order: Vec<usize> = (0..ps.len()).collect();
@@ -32,7 +30,7 @@ pub fn write(dir: &Path, scene: &Scene, sim: &Simulation) -> Result<Vec<PathBuf>
             ps.vel[i].x,
             ps.vel[i].y,
             ps.rho[i],
-            pressure(i)
+            ps.p[i]
         ));
     }
     let mut file = std::fs::File::create(&csv_path).map_err(|e| Error::io(&csv_path, e))?;
@@ -44,7 +42,7 @@ pub fn write(dir: &Path, scene: &Scene, sim: &Simulation) -> Result<Vec<PathBuf>
     for i in 0..ps.len() {
         let x = ps.pos[i];
         match ps.kind[i] {
-            Kind::Fluid => coloured.push((x.x, x.y, pressure(i))),
+            Kind::Fluid => coloured.push((x.x, x.y, ps.p[i])),
             _ => grey.push((x.x, x.y)),
         }
     }
