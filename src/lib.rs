@@ -9,11 +9,13 @@
 //!   probes and the reference data to compare with;
 //! - [`setup`] lays out the particles ([`particles`]): fluid on a lattice in
 //!   hydrostatic balance, walls as three layers of dynamic boundary
-//!   particles ([`boundary`]);
+//!   particles ([`boundary`]), and rigid bodies as three layers of body
+//!   particles moving with the body ([`body`]);
 //! - every step ([`simulation`]) rebuilds the cell grid ([`neighbours`]),
 //!   runs the passes of the [`pipeline`] (equation of state, continuity and
 //!   momentum from [`physics`], with a kernel from [`kernel`]), integrates
-//!   with the leapfrog ([`integrator`]) and checks the run's [`health`];
+//!   with the leapfrog ([`integrator`]), moves the bodies by the force and
+//!   torque their particles receive, and checks the run's [`health`];
 //! - at output instants [`probe`] samples the series; at the end the
 //!   [`run`] job compares with the [`reference`] data and writes the
 //!   [`output`]s: `series.csv`, `summary.json`, plots and snapshots.
@@ -21,6 +23,7 @@
 //! Every pass is a gather in a fixed order, so results do not depend on the
 //! number of threads.
 
+pub mod body;
 pub mod boundary;
 pub mod dim;
 pub mod error;

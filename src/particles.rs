@@ -46,6 +46,10 @@ pub struct Particles {
     pub kind: Vec<Kind>,
     /// Stable identity (the index at creation).
     pub id: Vec<u32>,
+    /// The body a body particle belongs to (`body::NO_BODY` for others).
+    pub body: Vec<u32>,
+    /// A body particle's offset from its body's centre, in the body frame.
+    pub local: Vec<Vector>,
     /// Acceleration du/dt (m/s^2), the momentum equation's result.
     pub acc: Vec<Vector>,
     /// Density rate d rho/dt (kg/m^3/s), the continuity equation's result.
@@ -73,9 +77,19 @@ impl Particles {
         self.mass.push(mass);
         self.kind.push(kind);
         self.id.push(id);
+        self.body.push(crate::body::NO_BODY);
+        self.local.push(Vector::zeros());
         self.acc.push(Vector::zeros());
         self.drho.push(0.0);
         self.vel_half.push(Vector::zeros());
+    }
+
+    /// Appends a particle of body `body` at body-frame offset `local`.
+    pub fn push_body(&mut self, body: u32, local: Vector, pos: Vector, rho: f64, mass: f64) {
+        self.push(Kind::Body, pos, rho, mass);
+        let last = self.len() - 1;
+        self.body[last] = body;
+        self.local[last] = local;
     }
 
     /// How many particles of each kind: (fluid, wall, body).
@@ -104,6 +118,8 @@ impl Particles {
         apply(&mut self.mass, order);
         apply(&mut self.kind, order);
         apply(&mut self.id, order);
+        apply(&mut self.body, order);
+        apply(&mut self.local, order);
         apply(&mut self.acc, order);
         apply(&mut self.drho, order);
         apply(&mut self.vel_half, order);

@@ -39,6 +39,8 @@ pub struct Pipeline {
     pub mu: f64,
     pub gravity: Vector,
     pub eos: Eos,
+    /// Whether the scene has rigid bodies (the body reduction and motion run).
+    pub bodies: bool,
     /// P / rho^2 per particle, written by the eos pass.
     p_rho2: Vec<f64>,
 }
@@ -53,6 +55,7 @@ impl Pipeline {
             mu: scene.fluid.mu,
             gravity: scene.fluid.gravity(),
             eos: scene.fluid.eos,
+            bodies: !scene.bodies.is_empty(),
             p_rho2: Vec::new(),
         }
     }
@@ -75,6 +78,9 @@ impl Pipeline {
         }
         if self.gravity != Vector::zeros() {
             t.push("gravity");
+        }
+        if self.bodies {
+            t.push("body");
         }
         t
     }
@@ -153,6 +159,8 @@ fn continuity<K: Kernel>(k: &K, pl: &Pipeline, ps: &mut Particles, grid: &Grid) 
 /// The momentum pass (method.md eq. 7), for every fluid and body particle a:
 ///   acc_a = g [a is fluid] - sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab
 ///           + [VISCOUS] sum_b 2 mu m_b (r_ab . grad_a W_ab) / (rho_a rho_b (r_ab^2 + 0.01 h^2)) u_ab
+/// For a body particle the sum runs over fluid and wall neighbours only,
+/// without gravity: f_a of method.md §4, summed into the body's force.
 /// Wall particles never move: their acceleration is not computed (left 0).
 /// The self pair contributes nothing (grad W = 0 at r = 0) and is not skipped.
 fn momentum<K: Kernel, const VISCOUS: bool>(k: &K, pl: &Pipeline, ps: &mut Particles, grid: &Grid) {
@@ -171,8 +179,13 @@ fn momentum<K: Kernel, const VISCOUS: bool>(k: &K, pl: &Pipeline, ps: &mut Parti
                 return;
             }
             let (va, rho_a, pa_rho2) = (vel[a], rho[a], p_rho2[a]);
+            // A body particle feels only fluid and walls (method.md §4).
+            let body_a = kind[a] == Kind::Body;
             let mut sum = Vector::zeros();
             grid.for_each_neighbour(a, pos, support2, |b, r_ab, r2| {
+                if body_a && kind[b] == Kind::Body {
+                    return;
+                }
                 let grad = r_ab * k.grad_factor_sq(r2);
                 let m_b = mass[b];
                 sum += momentum::pressure(m_b, pa_rho2, p_rho2[b], &grad);

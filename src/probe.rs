@@ -18,6 +18,11 @@ pub fn sample(scene: &Scene, sim: &Simulation) -> Vec<f64> {
     }
     let (dev, _) = crate::health::max_density_deviation(ps, scene.fluid.rho0);
     let mut row = vec![t, sim.dt_limit, kinetic, dev];
+    for b in &sim.bodies {
+        row.extend([
+            b.centre.x, b.centre.y, b.vel.x, b.vel.y, b.omega, b.force.x, b.force.y,
+        ]);
+    }
     for p in &scene.probes {
         row.push(measure(scene, sim, p));
     }
@@ -28,12 +33,17 @@ fn measure(scene: &Scene, sim: &Simulation, probe: &Probe) -> f64 {
     let ps = &sim.particles;
     let half = 0.5 * scene.dx;
     let fluid = || (0..ps.len()).filter(|&i| ps.kind[i] == Kind::Fluid);
+    let (x0, y0) = scene.tank.as_ref().map_or((0.0, 0.0), |t| (t.x0, t.y0));
     match probe {
-        Probe::Front => fluid().map(|i| ps.pos[i].x + half).fold(0.0, f64::max),
+        Probe::Front => fluid().map(|i| ps.pos[i].x + half - x0).fold(0.0, f64::max),
         Probe::ColumnHeight => fluid()
-            .filter(|&i| ps.pos[i].x < scene.dx)
-            .map(|i| ps.pos[i].y + half)
+            .filter(|&i| ps.pos[i].x < x0 + scene.dx)
+            .map(|i| ps.pos[i].y + half - y0)
             .fold(0.0, f64::max),
+        Probe::PenetrationDepth => {
+            let b = &sim.bodies[0];
+            b.initial_centre.y - b.centre.y
+        }
         Probe::Pressure { x, y, .. } => pressure_at(scene, sim, Vector::new(*x, *y)),
     }
 }

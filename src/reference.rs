@@ -113,12 +113,28 @@ impl Reference {
         if raw.is_empty() {
             return Err(err(None, "holds no data rows".into()));
         }
+        for &t in &c.exclude {
+            if !raw
+                .iter()
+                .any(|p| (p.0 - t).abs() <= 1e-9 * t.abs().max(1.0))
+            {
+                return Err(err(
+                    None,
+                    format!("has no row at {} = {t} to exclude", c.t_column),
+                ));
+            }
+        }
         let points = raw
             .iter()
+            .filter(|p| {
+                !c.exclude
+                    .iter()
+                    .any(|&t| (p.0 - t).abs() <= 1e-9 * t.abs().max(1.0))
+            })
             .map(|&(t, v)| (c.t_scale * t + c.t_offset, c.value_scale * v))
             .collect();
         Ok(Reference {
-            name: stem(&c.file),
+            name: c.name.clone().unwrap_or_else(|| stem(&c.file)),
             file: c.file.clone(),
             points,
             source,

@@ -120,6 +120,9 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
 
     let t0 = Instant::now();
     let errors = compare(scene, &series, dir, &mut outputs)?;
+    if !scene.bodies.is_empty() {
+        outputs.push(body_force_plot(scene, &series, dir)?);
+    }
     output_time += t0.elapsed();
     let wall_seconds = wall.elapsed().as_secs_f64();
     let (fluid, wall_n, body) = sim.particles.count_by_kind();
@@ -151,6 +154,7 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
             neighbours: timings.neighbours.as_secs_f64(),
             forces: timings.forces.as_secs_f64(),
             integrate: timings.integrate.as_secs_f64(),
+            bodies: timings.bodies.as_secs_f64(),
             health: timings.health.as_secs_f64(),
             output: output_time.as_secs_f64(),
         },
@@ -245,7 +249,11 @@ fn compare(
                     .iter()
                     .map(|&(t, v)| ((t - scale.1) / scale.0, v / scale.2))
                     .collect(),
-                style: plot::Style::Markers,
+                style: if c.line_style {
+                    plot::Style::Line
+                } else {
+                    plot::Style::Markers
+                },
             });
         }
         let Some((c, (ts, t0, vs))) = axes else {
@@ -279,6 +287,31 @@ fn compare(
     Ok(errors)
 }
 
+/// `body_force.png`: the fluid force on the first body against time.
+fn body_force_plot(scene: &Scene, series: &SeriesWriter, dir: &Path) -> Result<String, Error> {
+    let name = "body_force.png";
+    let curves: Vec<plot::Curve> = ["body_fx", "body_fy"]
+        .iter()
+        .filter_map(|q| {
+            series.column(q).map(|points| plot::Curve {
+                label: q.to_string(),
+                points,
+                style: plot::Style::Line,
+            })
+        })
+        .collect();
+    plot::line_plot(
+        &dir.join(name),
+        &format!("{}: fluid force on the body (unfiltered)", scene.name),
+        "t (s)",
+        "force (N/m)",
+        &curves,
+        false,
+    )
+    .map_err(|e| Error::Output(e.to_string()))?;
+    Ok(name.into())
+}
+
 fn file_name(p: &Path) -> String {
     p.file_name()
         .map(|s| s.to_string_lossy().into_owned())
@@ -306,6 +339,19 @@ pub fn describe(scene: &Scene) -> String {
     let pipeline = crate::pipeline::Pipeline::new(scene);
     s += &format!("scene        {} ({})\n", scene.name, scene.file.display());
     s += &format!("particles    fluid {fluid}, wall {wall}, body {body}\n");
+    for (i, b) in scene.bodies.iter().enumerate() {
+        s += &format!(
+            "body {}       {:?} at ({}, {}), mass {:.4} kg/m, inertia {:.4e} kg m, velocity ({}, {}) m/s\n",
+            i + 1,
+            b.shape,
+            b.centre[0],
+            b.centre[1],
+            b.mass,
+            b.inertia,
+            b.velocity[0],
+            b.velocity[1]
+        );
+    }
     s += &format!(
         "resolution   dx = {} m, kernel {} with h = {} dx = {:.6} m (support {:.6} m)\n",
         scene.dx,

@@ -1,17 +1,37 @@
 //! From a scene to the initial particles: fluid blocks on a lattice in
-//! hydrostatic balance, and the tank's wall particles.
+//! hydrostatic balance, the tank's wall particles, and the bodies'.
+//!
+//! Fluid particles are left out where a body is, and within dx/2 of its
+//! surface, so that no fluid particle starts closer than about dx to a
+//! body particle.
 //!
 //! The initial density follows from the hydrostatic pressure through the
 //! equation of state, rho = EOS^-1(rho0 |g| (surface - y)) (method.md §6),
 //! and each particle's mass is its density times its lattice cell's area,
 //! so density and particle volume agree at the start.
 
+use crate::body::Body;
 use crate::boundary;
 use crate::dim::Vector;
 use crate::particles::{Kind, Particles};
 use crate::scene::Scene;
 
-/// Builds every particle of the scene, fluid first, then walls.
+/// The bodies of a scene in their initial state.
+pub fn bodies(scene: &Scene) -> Vec<Body> {
+    scene.bodies.iter().map(Body::new).collect()
+}
+
+fn inside_body(bodies: &[Body], x: &Vector, margin: f64) -> bool {
+    bodies.iter().any(|b| {
+        let d = x - b.centre;
+        // into the body frame: rotate by -angle
+        let (s, c) = b.angle.sin_cos();
+        let local = Vector::new(c * d.x + s * d.y, -s * d.x + c * d.y);
+        b.shape.contains(&local, margin)
+    })
+}
+
+/// Builds every particle of the scene: fluid, then walls, then bodies.
 pub fn particles(scene: &Scene) -> Particles {
     let f = &scene.fluid;
     let g = f.gravity().norm();
@@ -20,6 +40,7 @@ pub fn particles(scene: &Scene) -> Particles {
         f.eos.density(p, f.rho0, f.c)
     };
     let mut ps = Particles::default();
+    let bodies = bodies(scene);
     for b in &scene.blocks {
         let nx = (((b.x1 - b.x0) / scene.dx).round() as usize).max(1);
         let ny = (((b.y1 - b.y0) / scene.dx).round() as usize).max(1);
@@ -28,28 +49,45 @@ pub fn particles(scene: &Scene) -> Particles {
             let y = b.y0 + (j as f64 + 0.5) * sy;
             let rho = density(b.surface, y);
             for i in 0..nx {
-                let x = b.x0 + (i as f64 + 0.5) * sx;
-                ps.push(Kind::Fluid, Vector::new(x, y), rho, rho * sx * sy);
+                let x = Vector::new(b.x0 + (i as f64 + 0.5) * sx, y);
+                if !inside_body(&bodies, &x, 0.5 * scene.dx) {
+                    ps.push(Kind::Fluid, x, rho, rho * sx * sy);
+                }
             }
         }
     }
+    // Walls and bodies carry the hydrostatic pressure of the water beside
+    // or above them: the highest surface of a block within a wall's reach.
+    let reach = boundary::LAYERS as f64 * scene.dx;
+    let ambient = |x: &Vector| {
+        let surface = scene
+            .blocks
+            .iter()
+            .filter(|b| x.x >= b.x0 - reach && x.x <= b.x1 + reach)
+            .map(|b| b.surface)
+            .fold(f64::NEG_INFINITY, f64::max);
+        if surface.is_finite() {
+            density(surface, x.y)
+        } else {
+            f.rho0
+        }
+    };
     if let Some(t) = &scene.tank {
-        let reach = boundary::LAYERS as f64 * scene.dx;
+        let origin = Vector::new(t.x0, t.y0);
         for (x, area) in boundary::tank_walls(t.width, t.height, scene.dx) {
-            // The wall carries the hydrostatic pressure of the water beside
-            // or above it: the highest surface of a block within the wall's reach.
-            let surface = scene
-                .blocks
-                .iter()
-                .filter(|b| x.x >= b.x0 - reach && x.x <= b.x1 + reach)
-                .map(|b| b.surface)
-                .fold(f64::NEG_INFINITY, f64::max);
-            let rho = if surface.is_finite() {
-                density(surface, x.y)
-            } else {
-                f.rho0
-            };
+            let x = x + origin;
+            let rho = ambient(&x);
             ps.push(Kind::Wall, x, rho, rho * area);
+        }
+    }
+    for (k, body) in bodies.iter().enumerate() {
+        for (local, area) in body.shape.layout(scene.dx) {
+            let r = body.rotate(&local);
+            let x = body.centre + r;
+            let rho = ambient(&x);
+            ps.push_body(k as u32, local, x, rho, rho * area);
+            let last = ps.len() - 1;
+            ps.vel[last] = body.vel + Vector::new(-r.y, r.x) * body.omega;
         }
     }
     ps

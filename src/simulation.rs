@@ -1,6 +1,7 @@
 //! One simulation: the particles, the pipeline of passes, the clock, and
 //! the step that advances them (neighbours -> passes -> integration -> health).
 
+use crate::body::{self, Body};
 use crate::health::{self, Unstable};
 use crate::integrator::{self, StepLimits};
 use crate::neighbours::Grid;
@@ -16,12 +17,14 @@ pub struct Timings {
     pub neighbours: Duration,
     pub forces: Duration,
     pub integrate: Duration,
+    pub bodies: Duration,
     pub health: Duration,
 }
 
 /// The state of a run and what advances it.
 pub struct Simulation {
     pub particles: Particles,
+    pub bodies: Vec<Body>,
     pub grid: Grid,
     pub pipeline: Pipeline,
     /// Simulated time since the start (s).
@@ -47,6 +50,7 @@ impl Simulation {
     /// of the initial state.
     pub fn new(scene: &Scene) -> Result<Self, Unstable> {
         let particles = setup::particles(scene);
+        let bodies = setup::bodies(scene);
         let pipeline = Pipeline::new(scene);
         let limits = StepLimits {
             cfl: scene.run.cfl,
@@ -56,6 +60,7 @@ impl Simulation {
         };
         let mut sim = Simulation {
             particles,
+            bodies,
             grid: Grid::default(),
             pipeline,
             t: 0.0,
@@ -96,10 +101,24 @@ impl Simulation {
         self.timings.forces += t0.elapsed();
     }
 
+    /// The momentum pass, then the force and torque on each body (eqs. 19, 20).
     fn momentum(&mut self) {
         let t0 = Instant::now();
         self.pipeline.momentum(&mut self.particles, &self.grid);
         self.timings.forces += t0.elapsed();
+        if !self.bodies.is_empty() {
+            let t1 = Instant::now();
+            body::reduce_forces(&self.particles, &mut self.bodies);
+            self.timings.bodies += t1.elapsed();
+        }
+    }
+
+    /// Drifts the bodies by tau and places their particles.
+    fn drift_bodies(&mut self, tau: f64) {
+        for b in &mut self.bodies {
+            b.drift(tau);
+        }
+        body::place_particles(&mut self.particles, &self.bodies);
     }
 
     /// The rates of the initial state.
@@ -117,9 +136,18 @@ impl Simulation {
     /// widened by dt |u|_max: every particle then moves at most half that
     /// before the end of the step, so the grid still holds every pair within
     /// the kernel support for the momentum pass at the end positions.
+    /// Bodies take the same kicks (eqs. 22, 23, with the force and torque
+    /// of the last momentum pass) and drifts, and their particles are
+    /// placed rigidly after each drift (eq. 21).
     pub fn step(&mut self, dt_max: f64) -> Result<f64, Unstable> {
         let dt = self.dt_limit.min(dt_max);
+        let has_bodies = !self.bodies.is_empty();
         let t0 = Instant::now();
+        if has_bodies {
+            let g = self.pipeline.gravity;
+            self.bodies.iter_mut().for_each(|b| b.first_kick(dt, &g));
+            self.drift_bodies(0.5 * dt);
+        }
         let u_max = integrator::first_kick(&mut self.particles, dt);
         integrator::drift(&mut self.particles, 0.5 * dt);
         self.timings.integrate += t0.elapsed();
@@ -132,11 +160,19 @@ impl Simulation {
         let t1 = Instant::now();
         integrator::advance_density(&mut self.particles, dt);
         integrator::drift(&mut self.particles, 0.5 * dt);
+        if has_bodies {
+            self.drift_bodies(0.5 * dt);
+        }
         self.timings.integrate += t1.elapsed();
         self.check_positions()?;
         self.momentum();
         let t2 = Instant::now();
         integrator::second_kick(&mut self.particles, dt);
+        if has_bodies {
+            let g = self.pipeline.gravity;
+            self.bodies.iter_mut().for_each(|b| b.second_kick(dt, &g));
+            body::set_velocities(&mut self.particles, &self.bodies);
+        }
         self.timings.integrate += t2.elapsed();
         self.check_state()?;
         Ok(dt)

@@ -350,3 +350,56 @@ fn run_refuses_a_missing_scene_file() {
         out_dir.display()
     );
 }
+
+#[test]
+fn body_outside_the_tank_names_the_body_line() {
+    let scene = write_scene(&scene_with(
+        10,
+        "body(#{ shape: \"circle\", radius: 0.05, x: 0.38, y: 0.1, density: 500.0 });",
+    ));
+    assert_error_at(
+        &check(&scene.path, &[]),
+        &scene.path,
+        10,
+        &["not inside the tank"],
+    );
+}
+
+#[test]
+fn body_without_density_or_mass_is_refused() {
+    let scene = write_scene(&scene_with(
+        10,
+        "body(#{ shape: \"circle\", radius: 0.05, x: 0.2, y: 0.25 });",
+    ));
+    assert_error_at(
+        &check(&scene.path, &[]),
+        &scene.path,
+        10,
+        &["density", "mass"],
+    );
+}
+
+#[test]
+fn misspelt_body_key_suggests_the_known_one() {
+    let scene = write_scene(&scene_with(
+        10,
+        "body(#{ shape: \"circle\", raduis: 0.05, x: 0.2, y: 0.25, density: 500.0 });",
+    ));
+    assert_error_at(
+        &check(&scene.path, &[]),
+        &scene.path,
+        10,
+        &["raduis", "`radius`"],
+    );
+}
+
+#[test]
+fn water_entry_refuses_a_model_it_does_not_have() {
+    let scene = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/water_entry_half_buoyant.rhai"
+    );
+    let out = check(Path::new(scene), &["--set", "model=lans"]);
+    let err = assert_input_error(&out, Path::new(scene), &["lans", "not available"]);
+    assert!(err.contains("water_entry_half_buoyant.rhai:20"), "{err}");
+}

@@ -46,14 +46,27 @@ pub fn write(dir: &Path, scene: &Scene, sim: &Simulation) -> Result<Vec<PathBuf>
             _ => grey.push((x.x, x.y)),
         }
     }
+    // The colour scale spans the 1st to 99th percentile of the fluid's
+    // pressures, so a few spray particles do not wash out the bulk (the
+    // CSV keeps every value).
+    let mut sorted: Vec<f64> = coloured
+        .iter()
+        .map(|c| c.2)
+        .filter(|p| p.is_finite())
+        .collect();
+    sorted.sort_by(f64::total_cmp);
+    let range = (!sorted.is_empty()).then(|| {
+        let at = |q: f64| sorted[((sorted.len() - 1) as f64 * q).round() as usize];
+        (at(0.01), at(0.99))
+    });
     plot::particle_snapshot(
         &png_path,
         &format!("{}   t = {t:.3} s", scene.name),
         &coloured,
-        "pressure (Pa)",
-        None,
+        "pressure (Pa), 1-99 % range",
+        range,
         &grey,
-        &[],
+        &sim.bodies.iter().map(|b| b.outline()).collect::<Vec<_>>(),
         scene.dx,
     )
     .map_err(|e| Error::Output(e.to_string()))?;

@@ -33,6 +33,7 @@ pub struct TimeSplit {
     pub neighbours: f64,
     pub forces: f64,
     pub integrate: f64,
+    pub bodies: f64,
     pub health: f64,
     pub output: f64,
 }

@@ -8,6 +8,7 @@
 
 use super::params::{Overrides, Param, ParamValue, Params};
 use super::{Block, Comparison, Fluid, HealthLimits, Line, Probe, RunControl, Scene, Tank};
+use crate::body::{BodySpec, Motion, Shape};
 use crate::error::{nearest, InputError};
 use crate::kernel::KernelKind;
 use crate::physics::eos::Eos;
@@ -16,7 +17,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 /// Every function the scene language registers (for suggestions and docs).
-pub const FUNCTIONS: [&str; 20] = [
+pub const FUNCTIONS: [&str; 21] = [
     "param",
     "spacing",
     "kernel",
@@ -27,6 +28,7 @@ pub const FUNCTIONS: [&str; 20] = [
     "eos",
     "tank",
     "fluid_block",
+    "body",
     "run_until",
     "time_origin",
     "output_every",
@@ -109,6 +111,7 @@ struct Builder {
     fluid: Fluid,
     tank: Option<Tank>,
     blocks: Vec<Block>,
+    bodies: Vec<BodySpec>,
     time_origin: f64,
     t_end: Option<f64>,
     output_every: Option<f64>,
@@ -313,26 +316,63 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
     );
 
     let s = b.clone();
+    let set_tank = move |ctx: &NativeCallContext, x0: f64, y0: f64, width: f64, height: f64| {
+        let line = line_of(ctx);
+        with(&s, |b| {
+            if b.tank.is_some() {
+                return fail(
+                    ctx,
+                    "tank(): a scene has one tank; this is the second".into(),
+                );
+            }
+            b.tank = Some(Tank {
+                x0,
+                y0,
+                width,
+                height,
+                line,
+            });
+            Ok(())
+        })
+    };
+    let t2 = set_tank.clone();
     engine.register_fn(
         "tank",
         move |ctx: NativeCallContext, width: Dynamic, height: Dynamic| -> RhaiResult<()> {
             let width = positive(&ctx, &width, "tank", "width")?;
             let height = positive(&ctx, &height, "tank", "height")?;
-            let line = line_of(&ctx);
-            with(&s, |b| {
-                if b.tank.is_some() {
-                    return fail(
-                        &ctx,
-                        "tank(): a scene has one tank; this is the second".into(),
-                    );
-                }
-                b.tank = Some(Tank {
-                    width,
-                    height,
-                    line,
-                });
-                Ok(())
-            })
+            t2(&ctx, 0.0, 0.0, width, height)
+        },
+    );
+    engine.register_fn(
+        "tank",
+        move |ctx: NativeCallContext,
+              x0: Dynamic,
+              y0: Dynamic,
+              x1: Dynamic,
+              y1: Dynamic|
+              -> RhaiResult<()> {
+            let x0 = num(&ctx, &x0, "tank", "x0")?;
+            let y0 = num(&ctx, &y0, "tank", "y0")?;
+            let x1 = num(&ctx, &x1, "tank", "x1")?;
+            let y1 = num(&ctx, &y1, "tank", "y1")?;
+            if x1 <= x0 || y1 <= y0 {
+                return fail(
+                    &ctx,
+                    format!("tank(): give x0 < x1 and y0 < y1, got ({x0}, {y0}) and ({x1}, {y1})"),
+                );
+            }
+            set_tank(&ctx, x0, y0, x1 - x0, y1 - y0)
+        },
+    );
+
+    let s = b.clone();
+    engine.register_fn(
+        "body",
+        move |ctx: NativeCallContext, spec: rhai::Map| -> RhaiResult<()> {
+            let body = body_spec(&ctx, &spec)?;
+            with(&s, |b| b.bodies.push(body));
+            Ok(())
         },
     );
 
@@ -427,8 +467,9 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
         let probe = match name.as_str() {
             "front" => Probe::Front,
             "column_height" => Probe::ColumnHeight,
+            "penetration_depth" => Probe::PenetrationDepth,
             _ => {
-                let known = ["front", "column_height"];
+                let known = ["front", "column_height", "penetration_depth"];
                 let near = nearest(&name, known)
                     .map(|n| format!(" (did you mean \"{n}\"?)"))
                     .unwrap_or_default();
@@ -493,8 +534,137 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
     );
 }
 
+/// The keys `body(#{...})` takes.
+const BODY_KEYS: [&str; 15] = [
+    "shape",
+    "x",
+    "y",
+    "radius",
+    "width",
+    "height",
+    "angle",
+    "density",
+    "mass",
+    "inertia",
+    "vx",
+    "vy",
+    "omega",
+    "translation",
+    "rotation",
+];
+
+fn check_keys(
+    ctx: &NativeCallContext,
+    func: &str,
+    spec: &rhai::Map,
+    keys: &[&str],
+) -> RhaiResult<()> {
+    for key in spec.keys() {
+        if !keys.contains(&key.as_str()) {
+            let near = nearest(key, keys.iter().copied())
+                .map(|n| format!(" (did you mean `{n}`?)"))
+                .unwrap_or_default();
+            return fail(
+                ctx,
+                format!(
+                    "{func}(): unknown key `{key}`{near}; keys: {}",
+                    keys.join(", ")
+                ),
+            );
+        }
+    }
+    Ok(())
+}
+
+fn body_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<BodySpec> {
+    check_keys(ctx, "body", spec, &BODY_KEYS)?;
+    let get = |key: &str| spec.get(key);
+    let number = |key: &str, default: Option<f64>| -> RhaiResult<f64> {
+        match (get(key), default) {
+            (Some(v), _) => num(ctx, v, "body", key),
+            (None, Some(d)) => Ok(d),
+            (None, None) => fail(ctx, format!("body(): the key `{key}` is missing")),
+        }
+    };
+    let pos = |key: &str| -> RhaiResult<f64> {
+        let x = number(key, None)?;
+        if x <= 0.0 {
+            return fail(ctx, format!("body(): `{key}` must be positive, got {x}"));
+        }
+        Ok(x)
+    };
+    let shape_name = match get("shape") {
+        Some(v) => text(ctx, v, "body", "shape")?,
+        None => {
+            return fail(
+                ctx,
+                "body(): the key `shape` is missing (\"circle\" or \"rectangle\")".into(),
+            )
+        }
+    };
+    let shape = match shape_name.as_str() {
+        "circle" => Shape::Circle {
+            radius: pos("radius")?,
+        },
+        "rectangle" => Shape::Rectangle {
+            width: pos("width")?,
+            height: pos("height")?,
+        },
+        other => {
+            return fail(
+                ctx,
+                format!("body(): unknown shape \"{other}\"; known: circle, rectangle"),
+            )
+        }
+    };
+    let motion = |key: &str| -> RhaiResult<Motion> {
+        let Some(v) = get(key) else {
+            return Ok(Motion::Free);
+        };
+        let name = text(ctx, v, "body", key)?;
+        Motion::from_name(&name).map_or_else(
+            || {
+                fail(
+                    ctx,
+                    format!(
+                        "body(): `{key}` must be one of {}, not \"{name}\"",
+                        Motion::NAMES.join(", ")
+                    ),
+                )
+            },
+            Ok,
+        )
+    };
+    let mass = match (get("mass"), get("density")) {
+        (Some(_), _) => pos("mass")?,
+        (None, Some(_)) => pos("density")? * shape.area(),
+        (None, None) => {
+            return fail(
+                ctx,
+                format!("body(): give its `density` (kg/m^3) or its `mass` (kg/m){HINT}e.g. body(#{{ shape: \"circle\", radius: 0.055, x: 0.0, y: 0.055, density: 500.0 }})"),
+            )
+        }
+    };
+    let inertia = match get("inertia") {
+        Some(_) => pos("inertia")?,
+        None => mass * shape.inertia_per_mass(),
+    };
+    Ok(BodySpec {
+        shape,
+        centre: [number("x", None)?, number("y", None)?],
+        angle: number("angle", Some(0.0))?,
+        mass,
+        inertia,
+        velocity: [number("vx", Some(0.0))?, number("vy", Some(0.0))?],
+        omega: number("omega", Some(0.0))?,
+        translation: motion("translation")?,
+        rotation: motion("rotation")?,
+        line: line_of(ctx),
+    })
+}
+
 /// The keys `compare(#{...})` takes.
-const COMPARE_KEYS: [&str; 9] = [
+const COMPARE_KEYS: [&str; 12] = [
     "quantity",
     "file",
     "t_column",
@@ -504,6 +674,9 @@ const COMPARE_KEYS: [&str; 9] = [
     "value_scale",
     "unit",
     "axes",
+    "exclude",
+    "name",
+    "style",
 ];
 
 fn comparison(ctx: &NativeCallContext, spec: &rhai::Map, dir: &Path) -> RhaiResult<Comparison> {
@@ -541,7 +714,35 @@ fn comparison(ctx: &NativeCallContext, spec: &rhai::Map, dir: &Path) -> RhaiResu
             format!("compare(): axes must be \"reference\" or \"si\", not \"{axes}\""),
         );
     }
+    let mut exclude = Vec::new();
+    if let Some(v) = spec.get("exclude") {
+        let Some(list) = v.read_lock::<rhai::Array>() else {
+            return fail(
+                ctx,
+                "compare(): `exclude` must be a list of times of the file's t column".into(),
+            );
+        };
+        for t in list.iter() {
+            exclude.push(num(ctx, t, "compare", "exclude")?);
+        }
+    }
+    let style = match spec.get("style") {
+        Some(v) => text(ctx, v, "compare", "style")?,
+        None => "markers".into(),
+    };
+    if style != "markers" && style != "line" {
+        return fail(
+            ctx,
+            format!("compare(): style must be \"markers\" or \"line\", not \"{style}\""),
+        );
+    }
     Ok(Comparison {
+        exclude,
+        name: match spec.get("name") {
+            Some(v) => Some(text(ctx, v, "compare", "name")?),
+            None => None,
+        },
+        line_style: style == "line",
         quantity: need("quantity")?,
         file: dir.join(need("file")?),
         t_column: need("t_column")?,
@@ -678,6 +879,7 @@ fn finish(b: Builder, path: &Path) -> Result<Scene, InputError> {
         fluid: b.fluid,
         tank: b.tank,
         blocks: b.blocks,
+        bodies: b.bodies,
         run: RunControl {
             time_origin: b.time_origin,
             t_end,

@@ -8,6 +8,7 @@
 pub mod engine;
 pub mod params;
 
+use crate::body::BodySpec;
 use crate::dim::Vector;
 use crate::error::InputError;
 use crate::kernel::KernelKind;
@@ -53,9 +54,11 @@ impl Fluid {
 }
 
 /// A tank: a floor and two side walls of dynamic boundary particles around
-/// the box [0, width] x [0, height] (open at the top).
+/// the box [x0, x0 + width] x [y0, y0 + height] (open at the top).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tank {
+    pub x0: f64,
+    pub y0: f64,
     pub width: f64,
     pub height: f64,
     pub line: Line,
@@ -78,11 +81,16 @@ pub struct Block {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Probe {
     /// Surge front (m): the largest x reached by the fluid (the leading
-    /// particle's centre plus dx/2), measured from the tank's back wall at x = 0.
+    /// particle's centre plus dx/2), measured from the tank's back wall.
     Front,
     /// Water height at the back wall (m): the top of the highest fluid
-    /// particle within one dx of x = 0 (its centre plus dx/2).
+    /// particle within one dx of the back wall (its centre plus dx/2),
+    /// above the tank's floor.
     ColumnHeight,
+    /// How far the first body has moved down since the start (m): for a
+    /// body that starts touching the surface, the depth of its lowest point
+    /// below the undisturbed surface.
+    PenetrationDepth,
     /// Pressure (Pa) at a point, the Shepard-normalised SPH interpolation
     /// over fluid particles.
     Pressure { name: String, x: f64, y: f64 },
@@ -94,6 +102,7 @@ impl Probe {
         match self {
             Probe::Front => "front",
             Probe::ColumnHeight => "column_height",
+            Probe::PenetrationDepth => "penetration_depth",
             Probe::Pressure { name, .. } => name,
         }
     }
@@ -118,6 +127,13 @@ pub struct Comparison {
     pub unit: String,
     /// Plot on the file's own (scaled) axes rather than in SI units.
     pub plot_reference_axes: bool,
+    /// Values of the file's time column whose rows are left out (outliers
+    /// the data's source marks), and the dataset's name in reports
+    /// (default: the file stem).
+    pub exclude: Vec<f64>,
+    pub name: Option<String>,
+    /// Draw the dataset as a line (a computed curve) rather than markers.
+    pub line_style: bool,
     pub line: Line,
 }
 
@@ -177,6 +193,7 @@ pub struct Scene {
     pub fluid: Fluid,
     pub tank: Option<Tank>,
     pub blocks: Vec<Block>,
+    pub bodies: Vec<BodySpec>,
     pub run: RunControl,
     pub probes: Vec<Probe>,
     pub comparisons: Vec<Comparison>,
@@ -198,7 +215,12 @@ impl Scene {
             return d;
         }
         match &self.tank {
-            Some(t) => [-t.width, -t.height, 2.0 * t.width, 2.0 * t.height],
+            Some(t) => [
+                t.x0 - t.width,
+                t.y0 - t.height,
+                t.x0 + 2.0 * t.width,
+                t.y0 + 2.0 * t.height,
+            ],
             None => {
                 let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
                 for b in &self.blocks {
@@ -206,6 +228,13 @@ impl Scene {
                     y0 = y0.min(b.y0);
                     x1 = x1.max(b.x1);
                     y1 = y1.max(b.y1);
+                }
+                for b in &self.bodies {
+                    let (hx, hy) = b.shape.extent(b.angle);
+                    x0 = x0.min(b.centre[0] - hx);
+                    y0 = y0.min(b.centre[1] - hy);
+                    x1 = x1.max(b.centre[0] + hx);
+                    y1 = y1.max(b.centre[1] + hy);
                 }
                 let (w, h) = (x1 - x0, y1 - y0);
                 [x0 - w, y0 - h, x1 + w, y1 + h]
@@ -224,6 +253,16 @@ impl Scene {
             .iter()
             .map(|s| s.to_string())
             .collect();
+        for i in 0..self.bodies.len() {
+            let prefix = if i == 0 {
+                "body".to_string()
+            } else {
+                format!("body{}", i + 1)
+            };
+            for q in ["x", "y", "vx", "vy", "omega", "fx", "fy"] {
+                cols.push(format!("{prefix}_{q}"));
+            }
+        }
         cols.extend(self.probes.iter().map(|p| p.column().to_string()));
         cols
     }
@@ -240,31 +279,72 @@ impl Scene {
             let layers = crate::boundary::LAYERS as f64;
             layers * ((t.width / dx).ceil() + 2.0 * (t.height / dx).ceil() + 2.0 * layers)
         });
-        (fluid, wall)
+        let body: f64 = self
+            .bodies
+            .iter()
+            .map(|b| crate::body::LAYERS as f64 * 4.0 * b.shape.bounding_radius() / dx)
+            .sum();
+        (fluid, wall + body)
     }
 
     /// Checks the scene as a whole; every error names the script line to change.
     pub fn validate(&self) -> Result<(), InputError> {
         let err = |line: Line, msg: String| InputError::new(&self.file, msg).line(line);
         let fail = |msg: &str, hint: &str| InputError::new(&self.file, msg).hint(hint);
-        if self.blocks.is_empty() {
+        if self.blocks.is_empty() && self.bodies.is_empty() {
             return Err(fail(
-                "the scene has no fluid",
+                "the scene has no fluid and no body",
                 "add fluid_block(x0, y0, x1, y1) to the script",
             ));
         }
         if let Some(t) = &self.tank {
+            let (tx1, ty1) = (t.x0 + t.width, t.y0 + t.height);
             let eps = 1e-9 * (t.width + t.height);
+            let inside = |x0: f64, y0: f64, x1: f64, y1: f64| {
+                x0 >= t.x0 - eps && y0 >= t.y0 - eps && x1 <= tx1 + eps && y1 <= ty1 + eps
+            };
+            let tank = format!("the tank [{}, {}] x [{}, {}]", t.x0, tx1, t.y0, ty1);
             for b in &self.blocks {
-                if b.x0 < -eps || b.y0 < -eps || b.x1 > t.width + eps || b.y1 > t.height + eps {
+                if !inside(b.x0, b.y0, b.x1, b.y1) {
                     return Err(err(
                         b.line,
                         format!(
-                            "fluid_block [{}, {}] x [{}, {}] is not inside the tank [0, {}] x [0, {}]",
-                            b.x0, b.x1, b.y0, b.y1, t.width, t.height
+                            "fluid_block [{}, {}] x [{}, {}] is not inside {tank}",
+                            b.x0, b.x1, b.y0, b.y1
                         ),
                     )
                     .hint("move the block inside the tank or enlarge the tank"));
+                }
+            }
+            for b in &self.bodies {
+                let (hx, hy) = b.shape.extent(b.angle);
+                let [cx, cy] = b.centre;
+                if !inside(cx - hx, cy - hy, cx + hx, cy + hy) {
+                    return Err(err(
+                        b.line,
+                        format!(
+                            "the body [{}, {}] x [{}, {}] is not inside {tank}",
+                            cx - hx,
+                            cx + hx,
+                            cy - hy,
+                            cy + hy
+                        ),
+                    )
+                    .hint("move the body inside the tank or enlarge the tank"));
+                }
+            }
+        }
+        for (i, a) in self.bodies.iter().enumerate() {
+            for b in &self.bodies[..i] {
+                let d = ((a.centre[0] - b.centre[0]).powi(2) + (a.centre[1] - b.centre[1]).powi(2))
+                    .sqrt();
+                if d < a.shape.bounding_radius() + b.shape.bounding_radius() {
+                    return Err(err(
+                        a.line,
+                        "this body may overlap an earlier one (their bounding circles intersect)"
+                            .into(),
+                    )
+                    .hint("move the bodies apart"));
                 }
             }
         }
@@ -333,6 +413,14 @@ impl Scene {
                     ),
                 )
                 .hint("add the probe that writes it, e.g. probe(\"front\")"));
+            }
+        }
+        for p in &self.probes {
+            if *p == Probe::PenetrationDepth && self.bodies.is_empty() {
+                return Err(fail(
+                    "probe(\"penetration_depth\") needs a body",
+                    "add body(#{...}) to the script",
+                ));
             }
         }
         Ok(())

@@ -1,0 +1,74 @@
+// Free-fall water entry of a neutrally buoyant horizontal cylinder: the seed's
+// case (Yang, Peng & Liu 2011; method.md §5), after the experiment of
+// Greenhow & Lin (1983). A cylinder of diameter D = 0.11 m is released from
+// rest with its axis 0.5 m above calm water 0.5 m deep in a 2 m wide tank.
+// The run starts when it touches the surface, moving down at
+// V0 = sqrt(2 g (0.5 - R)), and reports time from release (t0 = V0/g).
+// Origin on the undisturbed free surface, x along it, y up.
+
+let d = 0.11;                               // m, cylinder diameter
+let r = d / 2.0;
+let g = 9.81;
+let v0 = sqrt(2.0 * g * (0.5 - r));         // 2.955 m/s at first contact
+let t0 = v0 / g;                            // 0.301 s after release
+
+let dx = param("dx", 0.005);                // m, initial spacing (D/dx = 22)
+let t_end = param("t_end", 0.55);           // s after release
+let body_density = param("body_density", 1000.0);   // kg/m^3
+let model = param("model", "ns");
+if model != "ns" {
+    throw `model "${model}" is not available yet: only "ns" (eq. 7); "lans" comes with the LANS-alpha issue`;
+}
+
+spacing(dx);
+kernel(param("kernel", "gaussian"), param("h_over_dx", 1.2));
+density(1000.0);
+viscosity(param("mu", 1.0e-3));
+gravity(0.0, -g);
+// Ten times the largest speed expected (V0; the splash jets are faster but
+// thin): c = 40 m/s keeps the bulk density within about 1 %.
+sound_speed(param("c", 40.0));
+eos("linear");
+max_density_deviation(param("max_density_deviation", 0.1));
+
+tank(-1.0, -0.5, 1.0, 0.3);                 // walls from the floor to 0.3 m above the surface
+fluid_block(-1.0, -0.5, 1.0, 0.0);          // calm water, hydrostatic
+
+body(#{
+    shape: "circle", radius: r,
+    x: 0.0, y: r,                           // touching the surface
+    density: body_density,
+    vy: -v0,
+});
+
+time_origin(t0);
+run_until(t_end);
+output_every(param("output_every", 0.0025));
+cfl(param("cfl", 0.2));
+snapshots([0.35, 0.40, 0.50]);
+
+probe("penetration_depth");
+
+compare(#{
+    quantity: "penetration_depth",
+    file: "../reference_data/cyl_entry_rho1000_GreenhowLin1983_exp_via_Sun2018.csv",
+    t_column: "t_s_from_release", value_column: "penetration_m",
+    axes: "si", style: "markers",
+});
+compare(#{
+    quantity: "penetration_depth",
+    file: "../reference_data/cyl_entry_rho1000_BEM_via_Sun2018.csv",
+    t_column: "t_s_from_release", value_column: "penetration_m",
+    axes: "si", style: "line",
+});
+// Greenhow & Lin's points at T = 0.282 and 0.369 lie beyond what free fall
+// allows (a digitization or experimental outlier; the seed marks one "?"):
+// the error is also reported without them.
+compare(#{
+    quantity: "penetration_depth",
+    file: "../reference_data/cyl_entry_rho1000_GreenhowLin1983_exp_via_Sun2018.csv",
+    name: "cyl_entry_rho1000_GreenhowLin1983_exp_without_outliers",
+    t_column: "t_s_from_release", value_column: "penetration_m",
+    exclude: [0.33107, 0.34023],
+    axes: "si", style: "markers",
+});

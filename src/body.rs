@@ -1,0 +1,340 @@
+//! Rigid bodies (method.md §4): their particle layout, mass properties,
+//! the reduction of force and torque, and their motion.
+//!
+//! A body is three layers of particles at and inside its surface. In the
+//! passes they count as fluid particles (density by continuity, pressure by
+//! the equation of state), but they move rigidly with the body:
+//!   u_a = u_c + omega_c x r_ca                         (eq. 21)
+//! and each receives the acceleration f_a of the momentum equation from its
+//! fluid and wall neighbours (no gravity, no body-body pairs). Summed:
+//!   F   = sum_a m_a f_a,  L_c = sum_a r_ca x m_a f_a  (eqs. 19, 20)
+//!   du_c/dt = F/M + g,    d omega_c/dt = L_c / N_c    (eqs. 22, 23)
+//! with M and N_c the body's own mass and moment of inertia (from its
+//! density and shape unless given), not the sums over its particles. The
+//! sums run serially in storage order, which is the same for any number of
+//! threads.
+
+use crate::dim::{cross, Vector};
+use crate::particles::{Kind, Particles};
+use std::f64::consts::PI;
+
+/// Layers of body particles (the seed's three).
+pub const LAYERS: usize = 3;
+
+/// Marks a particle that belongs to no body.
+pub const NO_BODY: u32 = u32::MAX;
+
+/// A body's shape, centred on its centre of mass.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shape {
+    Circle { radius: f64 },
+    Rectangle { width: f64, height: f64 },
+}
+
+impl Shape {
+    pub fn area(&self) -> f64 {
+        match *self {
+            Shape::Circle { radius } => PI * radius * radius,
+            Shape::Rectangle { width, height } => width * height,
+        }
+    }
+
+    /// Polar moment of inertia about the centre per unit mass (m^2).
+    pub fn inertia_per_mass(&self) -> f64 {
+        match *self {
+            Shape::Circle { radius } => 0.5 * radius * radius,
+            Shape::Rectangle { width, height } => (width * width + height * height) / 12.0,
+        }
+    }
+
+    /// The radius of the smallest circle about the centre holding the shape.
+    pub fn bounding_radius(&self) -> f64 {
+        match *self {
+            Shape::Circle { radius } => radius,
+            Shape::Rectangle { width, height } => 0.5 * (width * width + height * height).sqrt(),
+        }
+    }
+
+    /// Half extents (x, y) of the shape turned by `angle`: its bounding box.
+    pub fn extent(&self, angle: f64) -> (f64, f64) {
+        match *self {
+            Shape::Circle { radius } => (radius, radius),
+            Shape::Rectangle { width, height } => {
+                let (s, c) = (angle.sin().abs(), angle.cos().abs());
+                (
+                    0.5 * (c * width + s * height),
+                    0.5 * (s * width + c * height),
+                )
+            }
+        }
+    }
+
+    /// Whether the body-frame point `p` lies inside the shape grown by `margin`.
+    pub fn contains(&self, p: &Vector, margin: f64) -> bool {
+        match *self {
+            Shape::Circle { radius } => p.norm() < radius + margin,
+            Shape::Rectangle { width, height } => {
+                p.x.abs() < 0.5 * width + margin && p.y.abs() < 0.5 * height + margin
+            }
+        }
+    }
+
+    /// The body-frame particle layout: positions and cell areas of the
+    /// three layers of cells just inside the surface, spacing near `dx`.
+    pub fn layout(&self, dx: f64) -> Vec<(Vector, f64)> {
+        let mut out = Vec::new();
+        match *self {
+            Shape::Circle { radius } => {
+                // Rings at R - (k + 1/2) dx; each ring's particles share the
+                // annulus of width dx around it.
+                for k in 0..LAYERS {
+                    let r = radius - (k as f64 + 0.5) * dx;
+                    if r <= 0.0 {
+                        break;
+                    }
+                    let n = ((2.0 * PI * r / dx).round() as usize).max(1);
+                    let area = 2.0 * PI * r * dx / n as f64;
+                    for i in 0..n {
+                        let phi = 2.0 * PI * (i as f64 + 0.5) / n as f64;
+                        out.push((Vector::new(r * phi.cos(), r * phi.sin()), area));
+                    }
+                }
+            }
+            Shape::Rectangle { width, height } => {
+                let nx = ((width / dx).round() as usize).max(1);
+                let ny = ((height / dx).round() as usize).max(1);
+                let (sx, sy) = (width / nx as f64, height / ny as f64);
+                for j in 0..ny {
+                    for i in 0..nx {
+                        let shell =
+                            i < LAYERS || j < LAYERS || i + LAYERS >= nx || j + LAYERS >= ny;
+                        if shell {
+                            let x = -0.5 * width + (i as f64 + 0.5) * sx;
+                            let y = -0.5 * height + (j as f64 + 0.5) * sy;
+                            out.push((Vector::new(x, y), sx * sy));
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The outline in the body frame, as a closed polyline.
+    pub fn outline(&self) -> Vec<Vector> {
+        match *self {
+            Shape::Circle { radius } => (0..=72)
+                .map(|i| {
+                    let phi = 2.0 * PI * i as f64 / 72.0;
+                    Vector::new(radius * phi.cos(), radius * phi.sin())
+                })
+                .collect(),
+            Shape::Rectangle { width, height } => {
+                let (a, b) = (0.5 * width, 0.5 * height);
+                vec![
+                    Vector::new(-a, -b),
+                    Vector::new(a, -b),
+                    Vector::new(a, b),
+                    Vector::new(-a, b),
+                    Vector::new(-a, -b),
+                ]
+            }
+        }
+    }
+}
+
+/// How one degree of freedom (translation or rotation) moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Motion {
+    /// By the equations of motion (eqs. 22, 23).
+    Free,
+    /// Not at all.
+    Fixed,
+    /// At its initial velocity, whatever the forces.
+    Prescribed,
+}
+
+impl Motion {
+    pub const NAMES: [&'static str; 3] = ["free", "fixed", "prescribed"];
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "free" => Some(Motion::Free),
+            "fixed" => Some(Motion::Fixed),
+            "prescribed" => Some(Motion::Prescribed),
+            _ => None,
+        }
+    }
+}
+
+/// A body as a scene describes it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodySpec {
+    pub shape: Shape,
+    pub centre: [f64; 2],
+    /// Initial orientation (rad).
+    pub angle: f64,
+    /// Mass per unit span (kg/m).
+    pub mass: f64,
+    /// Moment of inertia about the centre per unit span (kg m).
+    pub inertia: f64,
+    pub velocity: [f64; 2],
+    pub omega: f64,
+    pub translation: Motion,
+    pub rotation: Motion,
+    pub line: usize,
+}
+
+/// A body's state during a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Body {
+    pub shape: Shape,
+    pub mass: f64,
+    pub inertia: f64,
+    pub translation: Motion,
+    pub rotation: Motion,
+    /// Centre of mass (m) and orientation (rad).
+    pub centre: Vector,
+    pub angle: f64,
+    pub initial_centre: Vector,
+    /// Velocity (m/s) and angular velocity (rad/s) at the end of the last step.
+    pub vel: Vector,
+    pub omega: f64,
+    /// Their half-step values in the leapfrog.
+    pub vel_half: Vector,
+    pub omega_half: f64,
+    /// Force (N/m) and torque (N m/m) of the fluid and walls on the body.
+    pub force: Vector,
+    pub torque: f64,
+}
+
+impl Body {
+    pub fn new(spec: &BodySpec) -> Self {
+        let centre = Vector::new(spec.centre[0], spec.centre[1]);
+        let vel = match spec.translation {
+            Motion::Fixed => Vector::zeros(),
+            _ => Vector::new(spec.velocity[0], spec.velocity[1]),
+        };
+        let omega = match spec.rotation {
+            Motion::Fixed => 0.0,
+            _ => spec.omega,
+        };
+        Body {
+            shape: spec.shape,
+            mass: spec.mass,
+            inertia: spec.inertia,
+            translation: spec.translation,
+            rotation: spec.rotation,
+            centre,
+            angle: spec.angle,
+            initial_centre: centre,
+            vel,
+            omega,
+            vel_half: vel,
+            omega_half: omega,
+            force: Vector::zeros(),
+            torque: 0.0,
+        }
+    }
+
+    /// The body-frame offset `local` turned to the current orientation.
+    #[inline]
+    pub fn rotate(&self, local: &Vector) -> Vector {
+        let (s, c) = self.angle.sin_cos();
+        Vector::new(c * local.x - s * local.y, s * local.x + c * local.y)
+    }
+
+    /// The outline in world coordinates.
+    pub fn outline(&self) -> Vec<(f64, f64)> {
+        self.shape
+            .outline()
+            .iter()
+            .map(|p| {
+                let x = self.centre + self.rotate(p);
+                (x.x, x.y)
+            })
+            .collect()
+    }
+
+    /// The accelerations du_c/dt = F/M + g and d omega_c/dt = L_c/N_c
+    /// (eqs. 22, 23) of the free degrees of freedom (zero for fixed or
+    /// prescribed ones, whose velocity never changes).
+    pub fn acceleration(&self, gravity: &Vector) -> (Vector, f64) {
+        let a = match self.translation {
+            Motion::Free => self.force / self.mass + gravity,
+            Motion::Fixed | Motion::Prescribed => Vector::zeros(),
+        };
+        let alpha = match self.rotation {
+            Motion::Free => self.torque / self.inertia,
+            Motion::Fixed | Motion::Prescribed => 0.0,
+        };
+        (a, alpha)
+    }
+
+    /// First kick of the leapfrog: the half-step velocities.
+    pub fn first_kick(&mut self, dt: f64, gravity: &Vector) {
+        let (a, alpha) = self.acceleration(gravity);
+        self.vel_half = self.vel + a * (0.5 * dt);
+        self.omega_half = self.omega + alpha * (0.5 * dt);
+    }
+
+    /// Second kick: the end-of-step velocities, with the new force and torque.
+    pub fn second_kick(&mut self, dt: f64, gravity: &Vector) {
+        let (a, alpha) = self.acceleration(gravity);
+        self.vel = self.vel_half + a * (0.5 * dt);
+        self.omega = self.omega_half + alpha * (0.5 * dt);
+    }
+
+    /// Drift: centre and orientation by tau at the half-step velocities.
+    pub fn drift(&mut self, tau: f64) {
+        self.centre += self.vel_half * tau;
+        self.angle += self.omega_half * tau;
+    }
+}
+
+/// Places every body particle rigidly (eq. 21): its position from the
+/// body's pose and its half-step velocity u_c + omega_c x r_ca.
+pub fn place_particles(ps: &mut Particles, bodies: &[Body]) {
+    for i in 0..ps.len() {
+        let b = ps.body[i];
+        if b == NO_BODY {
+            continue;
+        }
+        let body = &bodies[b as usize];
+        let r = body.rotate(&ps.local[i]);
+        ps.pos[i] = body.centre + r;
+        ps.vel_half[i] = body.vel_half + Vector::new(-r.y, r.x) * body.omega_half;
+    }
+}
+
+/// Sets every body particle's end-of-step velocity u_c + omega_c x r_ca.
+pub fn set_velocities(ps: &mut Particles, bodies: &[Body]) {
+    for i in 0..ps.len() {
+        let b = ps.body[i];
+        if b == NO_BODY {
+            continue;
+        }
+        let body = &bodies[b as usize];
+        let r = ps.pos[i] - body.centre;
+        ps.vel[i] = body.vel + Vector::new(-r.y, r.x) * body.omega;
+    }
+}
+
+/// Eqs. 19 and 20: the force and torque on each body from its particles'
+/// accelerations, summed in storage order.
+pub fn reduce_forces(ps: &Particles, bodies: &mut [Body]) {
+    for body in bodies.iter_mut() {
+        body.force = Vector::zeros();
+        body.torque = 0.0;
+    }
+    for i in 0..ps.len() {
+        let b = ps.body[i];
+        if b == NO_BODY || ps.kind[i] != Kind::Body {
+            continue;
+        }
+        let body = &mut bodies[b as usize];
+        let f = ps.acc[i] * ps.mass[i];
+        body.force += f;
+        body.torque += cross(&(ps.pos[i] - body.centre), &f);
+    }
+}

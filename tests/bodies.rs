@@ -1,0 +1,182 @@
+//! Rigid bodies: free flight against the analytic solution, the particle
+//! layout against the shapes' geometry, and a floating body against
+//! Archimedes.
+
+mod common;
+
+use splashdown::body::Shape;
+use splashdown::output::series;
+use splashdown::scene::load_source;
+use std::f64::consts::PI;
+use std::path::Path;
+
+fn scene_from(source: &str, dir: &Path) -> splashdown::Scene {
+    let path = dir.join("scene.rhai");
+    std::fs::write(&path, source).unwrap();
+    load_source(source, &path, &Default::default()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn column(data: &(Vec<String>, Vec<Vec<f64>>), name: &str) -> Vec<f64> {
+    let i = data.0.iter().position(|c| c == name).unwrap();
+    data.1.iter().map(|r| r[i]).collect()
+}
+
+/// With no fluid a body flies ballistically: the leapfrog is exact for a
+/// constant acceleration, so the centre follows x0 + u t, y0 + v t - g t^2/2
+/// and the angular velocity stays what it was, to round-off.
+#[test]
+fn a_body_without_fluid_falls_freely_and_keeps_its_spin() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = scene_from(
+        r#"
+        spacing(0.01);
+        sound_speed(20.0);
+        gravity(0.0, -9.81);
+        body(#{ shape: "circle", radius: 0.05, x: 0.1, y: 2.0, density: 700.0,
+                vx: 0.3, vy: 1.5, omega: 4.0 });
+        body(#{ shape: "rectangle", width: 0.2, height: 0.1, x: 3.0, y: 0.0, angle: 0.3,
+                density: 300.0, omega: -2.5, translation: "fixed" });
+        domain(-10.0, -10.0, 10.0, 10.0);
+        run_until(0.6);
+        output_every(0.01);
+        "#,
+        dir.path(),
+    );
+    let out = common::run_in(&scene, dir.path());
+    assert!(out.healthy, "{:?}", out.summary.reason);
+    let data = series::read(&dir.path().join("series.csv")).unwrap();
+    let t = column(&data, "t");
+    let (x, y) = (column(&data, "body_x"), column(&data, "body_y"));
+    let (vy, w) = (column(&data, "body_vy"), column(&data, "body_omega"));
+    let (fx, fy) = (column(&data, "body_fx"), column(&data, "body_fy"));
+    assert_eq!(t.len(), 61);
+    for i in 0..t.len() {
+        let ti = t[i];
+        assert!((x[i] - (0.1 + 0.3 * ti)).abs() < 1e-12, "x at {ti}");
+        assert!(
+            (y[i] - (2.0 + 1.5 * ti - 0.5 * 9.81 * ti * ti)).abs() < 1e-12,
+            "y at {ti}"
+        );
+        assert!((vy[i] - (1.5 - 9.81 * ti)).abs() < 1e-12, "vy at {ti}");
+        assert_eq!(w[i], 4.0);
+        assert_eq!((fx[i], fy[i]), (0.0, 0.0), "no fluid, no force");
+    }
+    // The second body: translation fixed, spinning freely at constant omega.
+    let (x2, y2, w2) = (
+        column(&data, "body2_x"),
+        column(&data, "body2_y"),
+        column(&data, "body2_omega"),
+    );
+    assert!(x2.iter().all(|&v| v == 3.0) && y2.iter().all(|&v| v == 0.0));
+    assert!(w2.iter().all(|&v| v == -2.5));
+}
+
+/// The three layers of body particles tile the shell between the surface
+/// and 3 dx inside it: their cell areas add up to the shell's area, and
+/// their second moment to the shell's polar moment within 0.5 %.
+#[test]
+fn the_particle_layout_reproduces_the_shell_of_the_shape() {
+    let dx = 0.005;
+    let r = 0.055;
+    let ring = Shape::Circle { radius: r }.layout(dx);
+    let area: f64 = ring.iter().map(|p| p.1).sum();
+    let moment: f64 = ring.iter().map(|p| p.1 * p.0.norm_squared()).sum();
+    let ri = r - 3.0 * dx;
+    assert!((area - PI * (r * r - ri * ri)).abs() < 1e-12);
+    let exact = 0.5 * PI * (r.powi(4) - ri.powi(4));
+    assert!(
+        (moment / exact - 1.0).abs() < 5e-3,
+        "moment {moment} vs {exact}"
+    );
+    // the outer ring lies dx/2 inside the surface, the spacing along it near dx
+    let outer: Vec<_> = ring
+        .iter()
+        .filter(|p| (p.0.norm() - (r - 0.5 * dx)).abs() < 1e-12)
+        .collect();
+    let spacing = 2.0 * PI * (r - 0.5 * dx) / outer.len() as f64;
+    assert!((spacing / dx - 1.0).abs() < 0.05);
+
+    let (w, h) = (0.2, 0.1);
+    let rect = Shape::Rectangle {
+        width: w,
+        height: h,
+    }
+    .layout(dx);
+    let area: f64 = rect.iter().map(|p| p.1).sum();
+    let (wi, hi) = (w - 6.0 * dx, h - 6.0 * dx);
+    assert!((area - (w * h - wi * hi)).abs() < 1e-12);
+    let moment: f64 = rect.iter().map(|p| p.1 * p.0.norm_squared()).sum();
+    let exact = (w * h * (w * w + h * h) - wi * hi * (wi * wi + hi * hi)) / 12.0;
+    assert!(
+        (moment / exact - 1.0).abs() < 5e-3,
+        "moment {moment} vs {exact}"
+    );
+
+    // The body's own mass and inertia come from its full shape.
+    let dir = tempfile::tempdir().unwrap();
+    let scene = scene_from(
+        r#"spacing(0.005); sound_speed(20.0);
+           body(#{ shape: "circle", radius: 0.055, x: 0.0, y: 0.0, density: 500.0 });
+           run_until(0.1);"#,
+        dir.path(),
+    );
+    let b = &scene.bodies[0];
+    assert!((b.mass - 500.0 * PI * r * r).abs() < 1e-12);
+    assert!((b.inertia - 0.5 * b.mass * r * r).abs() < 1e-12);
+}
+
+/// A rectangle half as dense as water, released at half its Archimedes
+/// draft in still water, settles near that draft. Tolerance: one particle
+/// spacing (dx = 1 cm), the size of the gap that dynamic boundary particles
+/// keep between fluid and body (method.md §7), which makes the body act
+/// larger and float higher.
+#[test]
+fn a_light_body_floats_at_its_archimedes_draft() {
+    let dir = tempfile::tempdir().unwrap();
+    let (w, h, rho_b, depth) = (0.12, 0.08, 500.0, 0.25);
+    let draft = rho_b / 1000.0 * h; // 4 cm
+    let y_release = depth - 0.5 * draft + 0.5 * h;
+    let source = format!(
+        r#"
+        spacing(0.01);
+        viscosity(1.0e-3);
+        gravity(0.0, -9.81);
+        sound_speed(25.0);
+        tank(0.5, 0.4);
+        fluid_block(0.0, 0.0, 0.5, {depth});
+        body(#{{ shape: "rectangle", width: {w}, height: {h}, x: 0.25, y: {y_release},
+                density: {rho_b}, rotation: "fixed" }});
+        run_until(2.5);
+        output_every(0.01);
+        snapshots([2.5]);
+        "#
+    );
+    let scene = scene_from(&source, dir.path());
+    let out = common::run_in(&scene, dir.path());
+    assert!(out.healthy, "{:?}", out.summary.reason);
+    let data = series::read(&dir.path().join("series.csv")).unwrap();
+    let t = column(&data, "t");
+    let y = column(&data, "body_y");
+    let late: Vec<f64> = t
+        .iter()
+        .zip(&y)
+        .filter(|(t, _)| **t >= 1.5)
+        .map(|p| *p.1)
+        .collect();
+    let y_mean = late.iter().sum::<f64>() / late.len() as f64;
+    // The free surface far from the body, from the final snapshot: the top
+    // of the fluid within 5 cm of the side walls.
+    let rows = common::read_snapshot(&dir.path().join("snapshot_t2.5000.csv"));
+    let tops: Vec<f64> = rows
+        .iter()
+        .filter(|(k, r)| k == "fluid" && (r[0] < 0.05 || r[0] > 0.45))
+        .map(|(_, r)| r[1])
+        .collect();
+    let surface = tops.iter().cloned().fold(f64::MIN, f64::max) + 0.005;
+    let settled_draft = surface - (y_mean - 0.5 * h);
+    eprintln!("settled draft {settled_draft:.4} m, Archimedes {draft} m, surface {surface:.4} m");
+    assert!(
+        (settled_draft - draft).abs() < 0.01,
+        "draft {settled_draft} m, Archimedes {draft} m (surface {surface} m)"
+    );
+}
