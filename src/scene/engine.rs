@@ -576,6 +576,30 @@ fn check_keys(
     Ok(())
 }
 
+/// The value of `key` in `spec`, one of `options` (the first by default).
+fn choice(
+    ctx: &NativeCallContext,
+    func: &str,
+    spec: &rhai::Map,
+    key: &str,
+    options: &[&'static str],
+) -> RhaiResult<&'static str> {
+    let Some(v) = spec.get(key) else {
+        return Ok(options[0]);
+    };
+    let value = text(ctx, v, func, key)?;
+    match options.iter().find(|o| **o == value) {
+        Some(o) => Ok(o),
+        None => fail(
+            ctx,
+            format!(
+                "{func}(): `{key}` must be one of \"{}\", not \"{value}\"",
+                options.join("\", \"")
+            ),
+        ),
+    }
+}
+
 fn body_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<BodySpec> {
     check_keys(ctx, "body", spec, &BODY_KEYS)?;
     let get = |key: &str| spec.get(key);
@@ -618,22 +642,8 @@ fn body_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<BodySpec> 
         }
     };
     let motion = |key: &str| -> RhaiResult<Motion> {
-        let Some(v) = get(key) else {
-            return Ok(Motion::Free);
-        };
-        let name = text(ctx, v, "body", key)?;
-        Motion::from_name(&name).map_or_else(
-            || {
-                fail(
-                    ctx,
-                    format!(
-                        "body(): `{key}` must be one of {}, not \"{name}\"",
-                        Motion::NAMES.join(", ")
-                    ),
-                )
-            },
-            Ok,
-        )
+        let name = choice(ctx, "body", spec, key, &Motion::NAMES)?;
+        Ok(Motion::from_name(name).unwrap_or(Motion::Free))
     };
     let mass = match (get("mass"), get("density")) {
         (Some(_), _) => pos("mass")?,
@@ -704,16 +714,7 @@ fn comparison(ctx: &NativeCallContext, spec: &rhai::Map, dir: &Path) -> RhaiResu
         spec.get(key)
             .map_or(Ok(default), |v| num(ctx, v, "compare", key))
     };
-    let axes = match spec.get("axes") {
-        Some(v) => text(ctx, v, "compare", "axes")?,
-        None => "reference".into(),
-    };
-    if axes != "reference" && axes != "si" {
-        return fail(
-            ctx,
-            format!("compare(): axes must be \"reference\" or \"si\", not \"{axes}\""),
-        );
-    }
+    let axes = choice(ctx, "compare", spec, "axes", &["reference", "si"])?;
     let mut exclude = Vec::new();
     if let Some(v) = spec.get("exclude") {
         let Some(list) = v.read_lock::<rhai::Array>() else {
@@ -726,16 +727,7 @@ fn comparison(ctx: &NativeCallContext, spec: &rhai::Map, dir: &Path) -> RhaiResu
             exclude.push(num(ctx, t, "compare", "exclude")?);
         }
     }
-    let style = match spec.get("style") {
-        Some(v) => text(ctx, v, "compare", "style")?,
-        None => "markers".into(),
-    };
-    if style != "markers" && style != "line" {
-        return fail(
-            ctx,
-            format!("compare(): style must be \"markers\" or \"line\", not \"{style}\""),
-        );
-    }
+    let style = choice(ctx, "compare", spec, "style", &["markers", "line"])?;
     Ok(Comparison {
         exclude,
         name: match spec.get("name") {
