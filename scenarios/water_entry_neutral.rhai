@@ -15,10 +15,18 @@ let t0 = v0 / g;                            // 0.301 s after release
 let dx = param("dx", 0.005);                // m, initial spacing (D/dx = 22)
 let t_end = param("t_end", 0.55);           // s after release
 let body_density = param("body_density", 1000.0);   // kg/m^3
-let model = param("model", "ns");
-if model != "ns" {
-    throw `model "${model}" is not available yet: only "ns" (eq. 7); "lans" comes with the LANS-alpha issue`;
-}
+// The model (method.md §1-2): "ns" is eq. 7 alone, the seed's SPH-NS;
+// "lans" adds the LANS term of eq. 17, the seed's SPH-LANS. The lans_*
+// options apply to "lans" only; the stabilisers (off by default, as in the
+// seed) apply to either.
+let model_name = param("model", "ns");
+let lans_form = param("lans_form", "paper");        // "paper" (as written) or "difference"
+let advect = param("advect", "u");                  // particles move with "u" or "ubar"
+let shepard = param("shepard", false);              // Shepard-normalise the filter (eq. 15)
+let diffusion = param("density_diffusion", "none"); // "none", "molteni" or "fourtakas"
+let delta = param("delta", 0.1);                    // delta-SPH coefficient
+let alpha = param("alpha", 0.0);                    // Monaghan artificial viscosity (0: off)
+let xsph_eps = param("xsph", 0.0);                  // XSPH epsilon (0: off)
 
 spacing(dx);
 kernel(param("kernel", "gaussian"), param("h_over_dx", 1.2));
@@ -29,6 +37,14 @@ gravity(0.0, -g);
 // thin): c = 40 m/s keeps the bulk density within about 1 %.
 sound_speed(param("c", 40.0));
 eos("linear");
+if model_name == "lans" {
+    model("lans", #{ form: lans_form, advect: advect, shepard: shepard });
+} else {
+    model(model_name);
+}
+if diffusion != "none" { density_diffusion(diffusion, delta); }
+if alpha > 0.0 { artificial_viscosity(alpha); }
+if xsph_eps > 0.0 { xsph(xsph_eps); }
 max_density_deviation(param("max_density_deviation", 0.1));
 
 tank(-1.0, -0.5, 1.0, 0.3);                 // walls from the floor to 0.3 m above the surface

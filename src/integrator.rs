@@ -17,6 +17,9 @@
 //! within seconds. This form costs one extra neighbour sweep (the
 //! continuity pass) and no extra grid rebuild (see `Simulation::step`).
 //! Wall particles keep x and u (= 0) and evolve only their density.
+//! Where the model corrects the drift (particles moving with ubar, or
+//! XSPH), both half drifts use u^{n+1/2} + du, du from the filter pass at
+//! the end of the previous step; the continuity equation keeps u.
 //!
 //! Time-step limits (Monaghan 1992; Morris et al. 1997), all scaled by the
 //! Courant number C of the scene:
@@ -61,6 +64,30 @@ pub fn drift(ps: &mut Particles, tau: f64) {
                 *x += uh * tau;
             }
         });
+}
+
+/// Drift with a corrected velocity: x += tau (u^{n+1/2} + du) for fluid
+/// particles, du the pipeline's drift correction (ubar - u when particles
+/// move with ubar, XSPH), from the last filter pass. Returns the largest
+/// drift speed |u^{n+1/2} + du|.
+pub fn drift_corrected(ps: &mut Particles, correction: &[crate::dim::Vector], tau: f64) -> f64 {
+    ps.pos
+        .par_iter_mut()
+        .zip(ps.vel_half.par_iter())
+        .zip(correction.par_iter())
+        .zip(ps.kind.par_iter())
+        .with_min_len(CHUNK)
+        .map(|(((x, uh), du), kind)| {
+            if *kind == Kind::Fluid {
+                let v = uh + du;
+                *x += v * tau;
+                v.norm_squared()
+            } else {
+                0.0
+            }
+        })
+        .reduce(|| 0.0, f64::max)
+        .sqrt()
 }
 
 /// Density update: rho^{n+1} = rho^n + dt drho/dt, for every particle.

@@ -24,6 +24,11 @@ pub trait Kernel: Copy + Send + Sync {
     fn grad_factor_sq(&self, r2: f64) -> f64 {
         self.grad_factor(r2.sqrt())
     }
+    /// W from r^2 (overridden where that saves the square root).
+    #[inline(always)]
+    fn w_sq(&self, r2: f64) -> f64 {
+        self.w(r2.sqrt())
+    }
 }
 
 /// The seed's Gaussian kernel (method.md eq. 14), cut at 3h:
@@ -72,6 +77,11 @@ impl Kernel for Gaussian {
     fn grad_factor_sq(&self, r2: f64) -> f64 {
         let inside = (r2 < Self::CUTOFF * Self::CUTOFF * self.h * self.h) as i32 as f64;
         inside * (-2.0 * self.inv_h2) * self.norm * (-r2 * self.inv_h2).exp()
+    }
+    #[inline(always)]
+    fn w_sq(&self, r2: f64) -> f64 {
+        let inside = (r2 < Self::CUTOFF * Self::CUTOFF * self.h * self.h) as i32 as f64;
+        inside * self.norm * (-r2 * self.inv_h2).exp()
     }
     fn support(&self) -> f64 {
         Self::CUTOFF * self.h

@@ -38,6 +38,16 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Draw finished runs of one scene (e.g. NS and LANS) on one set of
+    /// comparison plots, and print their errors side by side.
+    Plot {
+        /// Run folders written by `run`.
+        #[arg(required = true)]
+        runs: Vec<PathBuf>,
+        /// Output folder for the plots.
+        #[arg(long, default_value = "runs/plot")]
+        out: PathBuf,
+    },
     /// Parse and validate a scene, and print what would run.
     Check {
         scene: PathBuf,
@@ -71,6 +81,22 @@ fn main() -> ExitCode {
                 ExitCode::SUCCESS
             }
             Err(e) => fail(e.into()),
+        },
+        Command::Plot { runs, out } => match splashdown::overlay::plot(&runs, &out) {
+            Ok(results) => {
+                for (run, errors) in &results {
+                    println!("{} ({})", run.label, run.dir.display());
+                    for e in errors {
+                        println!(
+                            "  {} vs {}: {} = {:.4e} {} over {} points",
+                            e.quantity, e.reference, e.metric, e.value, e.unit, e.points
+                        );
+                    }
+                }
+                println!("plots in {}", out.display());
+                ExitCode::SUCCESS
+            }
+            Err(e) => fail(e),
         },
         Command::Run {
             scene,

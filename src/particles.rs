@@ -107,21 +107,23 @@ impl Particles {
 
     /// Reorders every array so that new index `i` holds old particle `order[i]`.
     pub fn permute(&mut self, order: &[u32]) {
-        fn apply<T: Copy>(v: &mut Vec<T>, order: &[u32]) {
-            let sorted: Vec<T> = order.iter().map(|&i| v[i as usize]).collect();
-            *v = sorted;
-        }
-        apply(&mut self.pos, order);
-        apply(&mut self.vel, order);
-        apply(&mut self.rho, order);
-        apply(&mut self.p, order);
-        apply(&mut self.mass, order);
-        apply(&mut self.kind, order);
-        apply(&mut self.id, order);
-        apply(&mut self.body, order);
-        apply(&mut self.local, order);
-        apply(&mut self.acc, order);
-        apply(&mut self.drho, order);
-        apply(&mut self.vel_half, order);
+        reorder(&mut self.pos, order);
+        reorder(&mut self.vel, order);
+        reorder(&mut self.rho, order);
+        reorder(&mut self.p, order);
+        reorder(&mut self.mass, order);
+        reorder(&mut self.kind, order);
+        reorder(&mut self.id, order);
+        reorder(&mut self.body, order);
+        reorder(&mut self.local, order);
+        reorder(&mut self.acc, order);
+        reorder(&mut self.drho, order);
+        reorder(&mut self.vel_half, order);
     }
+}
+
+/// Reorders a per-particle array so that new index `i` holds old entry `order[i]`.
+pub fn reorder<T: Copy>(v: &mut Vec<T>, order: &[u32]) {
+    let sorted: Vec<T> = order.iter().map(|&i| v[i as usize]).collect();
+    *v = sorted;
 }

@@ -153,6 +153,7 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
         time_split_seconds: TimeSplit {
             neighbours: timings.neighbours.as_secs_f64(),
             forces: timings.forces.as_secs_f64(),
+            filter: timings.filter.as_secs_f64(),
             integrate: timings.integrate.as_secs_f64(),
             bodies: timings.bodies.as_secs_f64(),
             health: timings.health.as_secs_f64(),
@@ -171,6 +172,7 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
 fn blank_summary(scene: &Scene) -> Summary {
     Summary {
         scene: scene.name.clone(),
+        scene_file: scene.file.display().to_string(),
         status: String::new(),
         reason: None,
         steps: 0,
@@ -178,6 +180,7 @@ fn blank_summary(scene: &Scene) -> Summary {
         simulated_seconds: 0.0,
         particles: Counts::default(),
         particle_steps_per_second: 0.0,
+        model: scene.model.label(),
         terms: crate::pipeline::Pipeline::new(scene)
             .terms()
             .iter()
@@ -199,6 +202,9 @@ fn blank_summary(scene: &Scene) -> Summary {
     }
 }
 
+/// A run's series column by name, as (t, value) pairs.
+pub type Columns<'a> = &'a dyn Fn(&str) -> Option<Vec<(f64, f64)>>;
+
 /// Errors against every reference dataset, and one comparison plot per
 /// compared quantity.
 fn compare(
@@ -207,33 +213,62 @@ fn compare(
     dir: &Path,
     outputs: &mut Vec<String>,
 ) -> Result<Vec<ErrorEntry>, Error> {
-    let mut errors = Vec::new();
+    let column = |q: &str| series.column(q);
+    let errors = comparison_errors(scene, &column)?;
+    let label = format!("{} (this run, {})", scene.name, scene.model.label());
+    outputs.extend(comparison_plots(scene, &[(label, &column)], dir)?);
+    Ok(errors)
+}
+
+/// The quantities a scene compares, in the order it first names them.
+fn compared_quantities(scene: &Scene) -> Vec<&str> {
     let mut quantities: Vec<&str> = Vec::new();
     for c in &scene.comparisons {
         if !quantities.contains(&c.quantity.as_str()) {
             quantities.push(&c.quantity);
         }
     }
-    for q in quantities {
-        let Some(run) = series.column(q) else {
+    quantities
+}
+
+/// The rms and largest error of a run against every reference dataset.
+pub fn comparison_errors(scene: &Scene, run: Columns) -> Result<Vec<ErrorEntry>, Error> {
+    let mut errors = Vec::new();
+    for c in &scene.comparisons {
+        let Some(points) = run(&c.quantity) else {
             continue;
         };
+        let r = Reference::load(c).map_err(|e| Error::Output(e.to_string()))?;
+        if let Some(m) = r.metrics(&points) {
+            for (metric, value) in [("rms", m.rms), ("max_abs", m.max_abs)] {
+                errors.push(ErrorEntry {
+                    reference: r.name.clone(),
+                    quantity: c.quantity.clone(),
+                    metric: metric.into(),
+                    value,
+                    unit: c.unit.clone(),
+                    points: m.points,
+                });
+            }
+        }
+    }
+    Ok(errors)
+}
+
+/// One plot per compared quantity, `compare_<quantity>.png` in `dir`:
+/// every run given (label, columns) as a line, every reference dataset of
+/// the scene as markers or a line. Returns the files written.
+pub fn comparison_plots(
+    scene: &Scene,
+    runs: &[(String, Columns)],
+    dir: &Path,
+) -> Result<Vec<String>, Error> {
+    let mut written = Vec::new();
+    for q in compared_quantities(scene) {
         let mut curves = Vec::new();
         let mut axes = None;
         for c in scene.comparisons.iter().filter(|c| c.quantity == q) {
             let r = Reference::load(c).map_err(|e| Error::Output(e.to_string()))?;
-            if let Some(m) = r.metrics(&run) {
-                for (metric, value) in [("rms", m.rms), ("max_abs", m.max_abs)] {
-                    errors.push(ErrorEntry {
-                        reference: r.name.clone(),
-                        quantity: q.to_string(),
-                        metric: metric.into(),
-                        value,
-                        unit: c.unit.clone(),
-                        points: m.points,
-                    });
-                }
-            }
             let scale = if c.plot_reference_axes {
                 (c.t_scale, c.t_offset, c.value_scale)
             } else {
@@ -259,14 +294,23 @@ fn compare(
         let Some((c, (ts, t0, vs))) = axes else {
             continue;
         };
-        curves.insert(
-            0,
-            plot::Curve {
-                label: format!("{} (this run)", scene.name),
-                points: run.iter().map(|&(t, v)| ((t - t0) / ts, v / vs)).collect(),
-                style: plot::Style::Line,
-            },
-        );
+        let mut lines = Vec::new();
+        for (label, run) in runs {
+            if let Some(points) = run(q) {
+                lines.push(plot::Curve {
+                    label: label.clone(),
+                    points: points
+                        .iter()
+                        .map(|&(t, v)| ((t - t0) / ts, v / vs))
+                        .collect(),
+                    style: plot::Style::Line,
+                });
+            }
+        }
+        if lines.is_empty() {
+            continue;
+        }
+        lines.append(&mut curves);
         let (xl, yl) = if c.plot_reference_axes {
             (c.t_column.clone(), c.value_column.clone())
         } else {
@@ -278,13 +322,13 @@ fn compare(
             &format!("{}: {q} against reference data", scene.name),
             &xl,
             &yl,
-            &curves,
+            &lines,
             false,
         )
         .map_err(|e| Error::Output(e.to_string()))?;
-        outputs.push(name);
+        written.push(name);
     }
-    Ok(errors)
+    Ok(written)
 }
 
 /// `body_force.png`: the fluid force on the first body against time.
@@ -382,6 +426,7 @@ pub fn describe(scene: &Scene) -> String {
         "time         {} s to {} s, output every {} s\n",
         scene.run.time_origin, scene.run.t_end, scene.run.output_every
     );
+    s += &format!("model        {}\n", scene.model.label());
     s += &format!("passes       {}\n", pipeline.terms().join(", "));
     s += &format!("series       {}\n", scene.series_columns().join(", "));
     for c in &scene.comparisons {

@@ -19,6 +19,8 @@ pub struct Timings {
     pub integrate: Duration,
     pub bodies: Duration,
     pub health: Duration,
+    /// The filter pass (LANS, XSPH), apart from the other force passes.
+    pub filter: Duration,
 }
 
 /// The state of a run and what advances it.
@@ -91,6 +93,9 @@ impl Simulation {
         let t0 = Instant::now();
         let (grid, order) = Grid::build(&self.particles.pos, self.pipeline.support() + skin);
         self.particles.permute(&order);
+        if !self.pipeline.drift_correction.is_empty() {
+            crate::particles::reorder(&mut self.pipeline.drift_correction, &order);
+        }
         self.grid = grid;
         self.timings.neighbours += t0.elapsed();
     }
@@ -101,8 +106,14 @@ impl Simulation {
         self.timings.forces += t0.elapsed();
     }
 
-    /// The momentum pass, then the force and torque on each body (eqs. 19, 20).
+    /// The filter pass (if the model has one), the momentum pass, then the
+    /// force and torque on each body (eqs. 19, 20).
     fn momentum(&mut self) {
+        if self.pipeline.model.filter_pass() {
+            let t0 = Instant::now();
+            self.pipeline.filter(&self.particles, &self.grid);
+            self.timings.filter += t0.elapsed();
+        }
         let t0 = Instant::now();
         self.pipeline.momentum(&mut self.particles, &self.grid);
         self.timings.forces += t0.elapsed();
@@ -148,8 +159,18 @@ impl Simulation {
             self.bodies.iter_mut().for_each(|b| b.first_kick(dt, &g));
             self.drift_bodies(0.5 * dt);
         }
-        let u_max = integrator::first_kick(&mut self.particles, dt);
-        integrator::drift(&mut self.particles, 0.5 * dt);
+        let mut u_max = integrator::first_kick(&mut self.particles, dt);
+        let corrected = self.pipeline.model.drift_correction();
+        if corrected {
+            let c = &self.pipeline.drift_correction;
+            u_max = u_max.max(integrator::drift_corrected(
+                &mut self.particles,
+                c,
+                0.5 * dt,
+            ));
+        } else {
+            integrator::drift(&mut self.particles, 0.5 * dt);
+        }
         self.timings.integrate += t0.elapsed();
         self.t += dt;
         self.steps += 1;
@@ -159,7 +180,12 @@ impl Simulation {
         self.continuity();
         let t1 = Instant::now();
         integrator::advance_density(&mut self.particles, dt);
-        integrator::drift(&mut self.particles, 0.5 * dt);
+        if corrected {
+            let c = &self.pipeline.drift_correction;
+            integrator::drift_corrected(&mut self.particles, c, 0.5 * dt);
+        } else {
+            integrator::drift(&mut self.particles, 0.5 * dt);
+        }
         if has_bodies {
             self.drift_bodies(0.5 * dt);
         }

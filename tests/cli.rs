@@ -399,7 +399,89 @@ fn water_entry_refuses_a_model_it_does_not_have() {
         env!("CARGO_MANIFEST_DIR"),
         "/scenarios/water_entry_half_buoyant.rhai"
     );
-    let out = check(Path::new(scene), &["--set", "model=lans"]);
-    let err = assert_input_error(&out, Path::new(scene), &["lans", "not available"]);
-    assert!(err.contains("water_entry_half_buoyant.rhai:20"), "{err}");
+    let out = check(Path::new(scene), &["--set", "model=lanss"]);
+    let err = assert_input_error(&out, Path::new(scene), &["lanss", "\"lans\"", "\"ns\""]);
+    // The message points at the line that sets the model.
+    let text = std::fs::read_to_string(scene).unwrap();
+    let line = text
+        .lines()
+        .position(|l| l.trim() == "model(model_name);")
+        .expect("the scene sets its model with model(model_name)")
+        + 1;
+    assert!(
+        err.contains(&format!("water_entry_half_buoyant.rhai:{line}:")),
+        "{err}"
+    );
+    assert!(err.contains("did you mean \"lans\""), "{err}");
+}
+
+#[test]
+fn misspelt_lans_option_suggests_the_known_one() {
+    let s = write_scene(&scene_with(
+        BASE.len() + 1,
+        r#"model("lans", #{ from: "difference" });"#,
+    ));
+    assert_error_at(
+        &check(&s.path, &[]),
+        &s.path,
+        BASE.len() + 1,
+        &["from", "`form`"],
+    );
+}
+
+#[test]
+fn lans_form_outside_its_choices_is_refused() {
+    let s = write_scene(&scene_with(
+        BASE.len() + 1,
+        r#"model("lans", #{ form: "diff" });"#,
+    ));
+    assert_error_at(
+        &check(&s.path, &[]),
+        &s.path,
+        BASE.len() + 1,
+        &["diff", "\"paper\", \"difference\""],
+    );
+}
+
+#[test]
+fn unknown_density_diffusion_scheme_lists_the_known_ones() {
+    let s = write_scene(&scene_with(
+        BASE.len() + 1,
+        r#"density_diffusion("moltini");"#,
+    ));
+    assert_error_at(
+        &check(&s.path, &[]),
+        &s.path,
+        BASE.len() + 1,
+        &["moltini", "molteni", "fourtakas"],
+    );
+}
+
+#[test]
+fn xsph_above_one_is_refused() {
+    let s = write_scene(&scene_with(BASE.len() + 1, "xsph(2.0);"));
+    assert_error_at(
+        &check(&s.path, &[]),
+        &s.path,
+        BASE.len() + 1,
+        &["xsph", "at most 1"],
+    );
+}
+
+#[test]
+fn negative_artificial_viscosity_is_refused() {
+    let s = write_scene(&scene_with(BASE.len() + 1, "artificial_viscosity(-0.1);"));
+    assert_error_at(
+        &check(&s.path, &[]),
+        &s.path,
+        BASE.len() + 1,
+        &["artificial_viscosity", "positive"],
+    );
+}
+
+#[test]
+fn plot_refuses_a_folder_without_a_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = splashdown(&["plot", dir.path().to_str().unwrap()]);
+    assert_input_error(&out, &dir.path().join("summary.json"), &["cannot read"]);
 }

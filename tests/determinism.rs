@@ -38,3 +38,33 @@ fn water_entry_is_identical_on_one_and_two_threads() {
         &["dx=0.02", "t_end=0.33", "output_every=0.001"],
     );
 }
+
+/// The seed's SPH-LANS: the filter pass and the LANS term, thread-blind.
+#[test]
+fn lans_water_entry_is_identical_on_one_and_two_threads() {
+    same_for_one_and_two_threads(
+        "water_entry_half_buoyant.rhai",
+        &["dx=0.02", "t_end=0.33", "output_every=0.001", "model=lans"],
+    );
+}
+
+/// Every optional term at once: the difference form with a Shepard filter,
+/// particles moving with ubar, delta-SPH, artificial viscosity and XSPH.
+#[test]
+fn every_model_term_is_identical_on_one_and_two_threads() {
+    same_for_one_and_two_threads(
+        "water_entry_neutral.rhai",
+        &[
+            "dx=0.02",
+            "t_end=0.33",
+            "output_every=0.001",
+            "model=lans",
+            "lans_form=difference",
+            "shepard=true",
+            "advect=ubar",
+            "density_diffusion=fourtakas",
+            "alpha=0.01",
+            "xsph=0.5",
+        ],
+    );
+}

@@ -1,20 +1,11 @@
 //! The cell-grid neighbour search against brute force.
 
+mod common;
+
+use common::Lcg;
 use splashdown::dim::Vector;
 use splashdown::neighbours::Grid;
 use std::collections::BTreeSet;
-
-/// A small deterministic generator (no external crate): uniform in [0, 1).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 fn pairs_by_grid(pos: &[Vector], radius: f64) -> (Vec<Vector>, BTreeSet<(usize, usize)>) {
     let (grid, order) = Grid::build(pos, radius);

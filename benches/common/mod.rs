@@ -29,6 +29,14 @@ viscosity(1.0e-3);
 gravity(0.0, -g);
 sound_speed(10.0 * sqrt(2.0 * g * side));
 
+// The model: NS by default; the passes benchmark varies it.
+let name = param("model", "ns");
+if name == "lans" { model("lans", #{ form: param("lans_form", "paper") }); }
+let diffusion = param("density_diffusion", "none");
+if diffusion != "none" { density_diffusion(diffusion, 0.1); }
+let alpha = param("alpha", 0.0);
+if alpha > 0.0 { artificial_viscosity(alpha); }
+
 tank(side, side + margin * dx);
 fluid_block(0.0, 0.0, side, side);
 run_until(1.0);
@@ -52,13 +60,25 @@ pub fn block_side(target: usize) -> usize {
 /// and sorts them by cell once. Returns the particles (sorted), the grid on
 /// them and the pipeline.
 pub fn setup(target: usize, kernel: &str) -> (Particles, Grid, Pipeline) {
-    let overrides = [
+    setup_with(target, kernel, &[])
+}
+
+/// `setup` with more of the script's parameters set (the model's).
+pub fn setup_with(
+    target: usize,
+    kernel: &str,
+    set: &[(&str, &str)],
+) -> (Particles, Grid, Pipeline) {
+    let mut overrides: splashdown::scene::params::Overrides = [
         ("n".to_string(), block_side(target).to_string()),
         ("margin".to_string(), MARGIN.to_string()),
         ("kernel".to_string(), kernel.to_string()),
     ]
     .into_iter()
     .collect();
+    for (k, v) in set {
+        overrides.insert(k.to_string(), v.to_string());
+    }
     let scene = splashdown::scene::load_source(SCRIPT, Path::new("bench.rhai"), &overrides)
         .unwrap_or_else(|e| panic!("benchmark scene: {e}"));
     let mut ps = splashdown::setup::particles(&scene);

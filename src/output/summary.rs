@@ -32,6 +32,8 @@ pub struct ErrorEntry {
 pub struct TimeSplit {
     pub neighbours: f64,
     pub forces: f64,
+    /// The filter pass of LANS and XSPH (0 when the model has none).
+    pub filter: f64,
     pub integrate: f64,
     pub bodies: f64,
     pub health: f64,
@@ -41,6 +43,8 @@ pub struct TimeSplit {
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct Summary {
     pub scene: String,
+    /// The scene script the run came from (as given on the command line).
+    pub scene_file: String,
     /// "ok" or "unstable".
     pub status: String,
     pub reason: Option<String>,
@@ -49,6 +53,8 @@ pub struct Summary {
     pub simulated_seconds: f64,
     pub particles: Counts,
     pub particle_steps_per_second: f64,
+    /// The model solved, e.g. "ns" or "lans(difference, advect u) + XSPH 0.5".
+    pub model: String,
     pub terms: Vec<String>,
     pub params: serde_json::Value,
     pub errors: Vec<ErrorEntry>,

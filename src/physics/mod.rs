@@ -5,5 +5,7 @@
 //! `crate::pipeline` sum them over neighbours.
 
 pub mod continuity;
+pub mod diffusion;
 pub mod eos;
+pub mod lans;
 pub mod momentum;

@@ -11,13 +11,14 @@ use super::{Block, Comparison, Fluid, HealthLimits, Line, Probe, RunControl, Sce
 use crate::body::{BodySpec, Motion, Shape};
 use crate::error::{nearest, InputError};
 use crate::kernel::KernelKind;
+use crate::model::{Advect, DensityDiffusion, DiffusionScheme, Lans, LansForm, Model};
 use crate::physics::eos::Eos;
 use rhai::{Dynamic, Engine, EvalAltResult, NativeCallContext, Position};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 /// Every function the scene language registers (for suggestions and docs).
-pub const FUNCTIONS: [&str; 21] = [
+pub const FUNCTIONS: [&str; 25] = [
     "param",
     "spacing",
     "kernel",
@@ -26,6 +27,10 @@ pub const FUNCTIONS: [&str; 21] = [
     "viscosity",
     "gravity",
     "eos",
+    "model",
+    "density_diffusion",
+    "artificial_viscosity",
+    "xsph",
     "tank",
     "fluid_block",
     "body",
@@ -109,6 +114,7 @@ struct Builder {
     dx: Option<(f64, Line)>,
     kernel: Option<(KernelKind, f64)>,
     fluid: Fluid,
+    model: Model,
     tank: Option<Tank>,
     blocks: Vec<Block>,
     bodies: Vec<BodySpec>,
@@ -314,6 +320,8 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
             Ok(())
         },
     );
+
+    register_model(engine, b);
 
     let s = b.clone();
     let set_tank = move |ctx: &NativeCallContext, x0: f64, y0: f64, width: f64, height: f64| {
@@ -529,6 +537,127 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
                 return fail(&ctx, "domain(): give x0 < x1 and y0 < y1".into());
             }
             with(&s, |b| b.health.domain = Some(d));
+            Ok(())
+        },
+    );
+}
+
+/// The keys `model("lans", #{...})` takes.
+const LANS_KEYS: [&str; 3] = ["form", "advect", "shepard"];
+
+/// The LANS options of `model("lans", #{...})`; the seed's reading by default.
+fn lans_options(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<Lans> {
+    check_keys(ctx, "model", spec, &LANS_KEYS)?;
+    let form = choice(ctx, "model", spec, "form", &LansForm::NAMES)?;
+    let advect = choice(ctx, "model", spec, "advect", &Advect::NAMES)?;
+    let shepard = match spec.get("shepard") {
+        None => false,
+        Some(v) => match v.as_bool() {
+            Ok(x) => x,
+            Err(t) => {
+                return fail(
+                    ctx,
+                    format!("model(): `shepard` must be true or false, not a {t}"),
+                )
+            }
+        },
+    };
+    Ok(Lans {
+        form: LansForm::from_name(form).unwrap_or(LansForm::Paper),
+        advect: Advect::from_name(advect).unwrap_or(Advect::U),
+        shepard,
+    })
+}
+
+/// `model`, `density_diffusion`, `artificial_viscosity` and `xsph`: the
+/// equations a scene solves (see `crate::model`).
+fn register_model(engine: &mut Engine, b: &Shared) {
+    let set_model = |ctx: &NativeCallContext, name: &Dynamic, spec: Option<&rhai::Map>| {
+        let name = text(ctx, name, "model", "name")?;
+        match (name.as_str(), spec) {
+            ("ns", None) => Ok(None),
+            ("ns", Some(_)) => fail(
+                ctx,
+                format!("model(\"ns\", ...): options belong to \"lans\"{HINT}write model(\"ns\") or model(\"lans\", #{{ form: \"paper\" }})"),
+            ),
+            ("lans", None) => Ok(Some(Lans::default())),
+            ("lans", Some(spec)) => lans_options(ctx, spec).map(Some),
+            (other, _) => {
+                let near = nearest(other, ["ns", "lans"])
+                    .map(|n| format!(" (did you mean \"{n}\"?)"))
+                    .unwrap_or_default();
+                fail(
+                    ctx,
+                    format!("model(): unknown model \"{other}\"{near}; known: \"ns\" (eq. 7), \"lans\" (eq. 7 + eq. 17)"),
+                )
+            }
+        }
+    };
+    let s = b.clone();
+    engine.register_fn(
+        "model",
+        move |ctx: NativeCallContext, name: Dynamic| -> RhaiResult<()> {
+            let lans = set_model(&ctx, &name, None)?;
+            with(&s, |b| b.model.lans = lans);
+            Ok(())
+        },
+    );
+    let s = b.clone();
+    engine.register_fn(
+        "model",
+        move |ctx: NativeCallContext, name: Dynamic, spec: rhai::Map| -> RhaiResult<()> {
+            let lans = set_model(&ctx, &name, Some(&spec))?;
+            with(&s, |b| b.model.lans = lans);
+            Ok(())
+        },
+    );
+    let set_diffusion = |ctx: &NativeCallContext, scheme: &Dynamic, delta: f64| {
+        let name = text(ctx, scheme, "density_diffusion", "scheme")?;
+        let Some(scheme) = DiffusionScheme::from_name(&name) else {
+            return fail(
+                ctx,
+                format!(
+                    "density_diffusion(): unknown scheme \"{name}\"; known: {}",
+                    DiffusionScheme::NAMES.join(", ")
+                ),
+            );
+        };
+        Ok(DensityDiffusion { scheme, delta })
+    };
+    let s = b.clone();
+    engine.register_fn(
+        "density_diffusion",
+        move |ctx: NativeCallContext, scheme: Dynamic| -> RhaiResult<()> {
+            let d = set_diffusion(&ctx, &scheme, 0.1)?;
+            with(&s, |b| b.model.density_diffusion = Some(d));
+            Ok(())
+        },
+    );
+    let s = b.clone();
+    engine.register_fn(
+        "density_diffusion",
+        move |ctx: NativeCallContext, scheme: Dynamic, delta: Dynamic| -> RhaiResult<()> {
+            let delta = positive(&ctx, &delta, "density_diffusion", "delta")?;
+            let d = set_diffusion(&ctx, &scheme, delta)?;
+            with(&s, |b| b.model.density_diffusion = Some(d));
+            Ok(())
+        },
+    );
+    register_positive(engine, b, "artificial_viscosity", "alpha", |b, v, _| {
+        b.model.artificial_viscosity = Some(v)
+    });
+    let s = b.clone();
+    engine.register_fn(
+        "xsph",
+        move |ctx: NativeCallContext, eps: Dynamic| -> RhaiResult<()> {
+            let eps = positive(&ctx, &eps, "xsph", "epsilon")?;
+            if eps > 1.0 {
+                return fail(
+                    &ctx,
+                    format!("xsph(): `epsilon` must be at most 1, got {eps}{HINT}0.5 is usual"),
+                );
+            }
+            with(&s, |b| b.model.xsph = Some(eps));
             Ok(())
         },
     );
@@ -882,6 +1011,7 @@ fn finish(b: Builder, path: &Path) -> Result<Scene, InputError> {
         probes: b.probes,
         comparisons: b.comparisons,
         health: b.health,
+        model: b.model,
     };
     scene.validate()?;
     for c in &scene.comparisons {

@@ -12,6 +12,7 @@ use crate::body::BodySpec;
 use crate::dim::Vector;
 use crate::error::InputError;
 use crate::kernel::KernelKind;
+use crate::model::Model;
 use crate::physics::eos::Eos;
 use std::path::PathBuf;
 
@@ -191,6 +192,8 @@ pub struct Scene {
     /// Smoothing length over spacing, h/dx.
     pub h_over_dx: f64,
     pub fluid: Fluid,
+    /// The equations solved (NS or LANS) and the stabilisers.
+    pub model: Model,
     pub tank: Option<Tank>,
     pub blocks: Vec<Block>,
     pub bodies: Vec<BodySpec>,

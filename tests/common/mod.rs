@@ -42,3 +42,20 @@ pub fn read_snapshot(path: &Path) -> Vec<(String, [f64; 6])> {
         })
         .collect()
 }
+
+/// A small deterministic generator (a 64-bit LCG, no external crate).
+pub struct Lcg(pub u64);
+impl Lcg {
+    /// Uniform in [0, 1).
+    pub fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Uniform in [-1, 1).
+    pub fn symmetric(&mut self) -> f64 {
+        2.0 * self.next() - 1.0
+    }
+}
