@@ -124,6 +124,18 @@ impl Simulation {
         }
     }
 
+    /// Drifts the fluid by tau, with the model's drift correction if it has
+    /// one; returns the largest corrected drift speed (0 without one).
+    fn drift_fluid(&mut self, tau: f64) -> f64 {
+        if self.pipeline.model.drift_correction() {
+            let c = &self.pipeline.drift_correction;
+            integrator::drift_corrected(&mut self.particles, c, tau)
+        } else {
+            integrator::drift(&mut self.particles, tau);
+            0.0
+        }
+    }
+
     /// Drifts the bodies by tau and places their particles.
     fn drift_bodies(&mut self, tau: f64) {
         for b in &mut self.bodies {
@@ -159,18 +171,8 @@ impl Simulation {
             self.bodies.iter_mut().for_each(|b| b.first_kick(dt, &g));
             self.drift_bodies(0.5 * dt);
         }
-        let mut u_max = integrator::first_kick(&mut self.particles, dt);
-        let corrected = self.pipeline.model.drift_correction();
-        if corrected {
-            let c = &self.pipeline.drift_correction;
-            u_max = u_max.max(integrator::drift_corrected(
-                &mut self.particles,
-                c,
-                0.5 * dt,
-            ));
-        } else {
-            integrator::drift(&mut self.particles, 0.5 * dt);
-        }
+        let u_max = integrator::first_kick(&mut self.particles, dt);
+        let u_max = u_max.max(self.drift_fluid(0.5 * dt));
         self.timings.integrate += t0.elapsed();
         self.t += dt;
         self.steps += 1;
@@ -180,12 +182,7 @@ impl Simulation {
         self.continuity();
         let t1 = Instant::now();
         integrator::advance_density(&mut self.particles, dt);
-        if corrected {
-            let c = &self.pipeline.drift_correction;
-            integrator::drift_corrected(&mut self.particles, c, 0.5 * dt);
-        } else {
-            integrator::drift(&mut self.particles, 0.5 * dt);
-        }
+        self.drift_fluid(0.5 * dt);
         if has_bodies {
             self.drift_bodies(0.5 * dt);
         }
