@@ -92,7 +92,13 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
             target = target.min(snapshots[next_snapshot]);
         }
         if let Err(unstable) = sim.step(target - sim.t) {
+            // The state it stopped in, for the diagnosis.
             output_time += record(&sim, &mut series)?;
+            let t0 = Instant::now();
+            for p in snapshot::write(dir, scene, &sim)? {
+                outputs.push(file_name(&p));
+            }
+            output_time += t0.elapsed();
             failure = Some(unstable.reason);
             break;
         }

@@ -485,3 +485,41 @@ fn plot_refuses_a_folder_without_a_run() {
     let out = splashdown(&["plot", dir.path().to_str().unwrap()]);
     assert_input_error(&out, &dir.path().join("summary.json"), &["cannot read"]);
 }
+
+/// A run that goes unstable stops with exit status 3 and a diagnosis, and
+/// keeps what it wrote: the series so far, the summary with the reason,
+/// and a snapshot of the state it stopped in. Here the sound speed, 4.6 m/s,
+/// holds the still column within the density limit (9.3 % at its foot) but
+/// not the collapsing one: at the foot of the column the density passes
+/// 10 % within a fraction of a second (t = 0.12 s at dx = 0.02 m).
+#[test]
+fn an_unstable_run_stops_with_a_diagnosis_and_keeps_its_outputs() {
+    let s = write_scene(&scene_with(5, "sound_speed(4.6);"));
+    let out_dir = s.dir.path().join("out");
+    let out = run(&s, &out_dir, &["--set", "t_end=2.0"]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(3), "stderr:\n{err}");
+    assert!(err.contains("density deviation"), "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["status"], "unstable");
+    let reason = summary["reason"].as_str().unwrap();
+    assert!(reason.contains("exceeds the limit"), "{reason}");
+    assert!(summary["t_final"].as_f64().unwrap() < 2.0);
+    let series = std::fs::read_to_string(out_dir.join("series.csv")).unwrap();
+    assert!(series.lines().count() >= 3, "series.csv:\n{series}");
+    let outputs: Vec<&str> = summary["outputs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|v| v.as_str())
+        .collect();
+    let last = outputs
+        .iter()
+        .find(|o| {
+            o.starts_with("snapshot_t") && o.ends_with(".png") && **o != "snapshot_t0.0000.png"
+        })
+        .unwrap_or_else(|| panic!("no snapshot of the final state in {outputs:?}"));
+    assert!(out_dir.join(last).exists());
+}
