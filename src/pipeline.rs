@@ -76,7 +76,8 @@ pub struct Pipeline {
     pub ubar: Vec<Vector>,
     /// What a fluid particle's drift adds to its velocity (ubar - u when
     /// particles move with ubar, plus the XSPH correction), written by the
-    /// filter pass (empty when the model has no drift correction).
+    /// filter pass (empty when it does not run; zero, and unused, when the
+    /// model has no drift correction).
     pub drift_correction: Vec<Vector>,
 }
 
@@ -185,9 +186,7 @@ impl Pipeline {
             }
         });
         self.ubar = ubar;
-        if self.model.drift_correction() {
-            self.drift_correction = corr;
-        }
+        self.drift_correction = corr;
     }
 
     /// The equation of state, then the momentum pass (eq. 7, and the LANS

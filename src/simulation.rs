@@ -93,7 +93,8 @@ impl Simulation {
         let t0 = Instant::now();
         let (grid, order) = Grid::build(&self.particles.pos, self.pipeline.support() + skin);
         self.particles.permute(&order);
-        if !self.pipeline.drift_correction.is_empty() {
+        // (Empty before the first filter pass.)
+        if self.pipeline.model.drift_correction() && !self.pipeline.drift_correction.is_empty() {
             crate::particles::reorder(&mut self.pipeline.drift_correction, &order);
         }
         self.grid = grid;
@@ -127,7 +128,8 @@ impl Simulation {
     /// Drifts the fluid by tau, with the model's drift correction if it has
     /// one; returns the largest corrected drift speed (0 without one).
     fn drift_fluid(&mut self, tau: f64) -> f64 {
-        if self.pipeline.model.drift_correction() {
+        // (Empty before the first filter pass.)
+        if self.pipeline.model.drift_correction() && !self.pipeline.drift_correction.is_empty() {
             let c = &self.pipeline.drift_correction;
             integrator::drift_corrected(&mut self.particles, c, tau)
         } else {
