@@ -47,6 +47,12 @@ impl Default for Lans {
 
 impl LansForm {
     pub const NAMES: [&'static str; 2] = ["paper", "difference"];
+    pub fn name(&self) -> &'static str {
+        match self {
+            LansForm::Paper => "paper",
+            LansForm::Difference => "difference",
+        }
+    }
     pub fn from_name(name: &str) -> Option<Self> {
         match name {
             "paper" => Some(LansForm::Paper),
@@ -58,6 +64,12 @@ impl LansForm {
 
 impl Advect {
     pub const NAMES: [&'static str; 2] = ["u", "ubar"];
+    pub fn name(&self) -> &'static str {
+        match self {
+            Advect::U => "u",
+            Advect::Ubar => "ubar",
+        }
+    }
     pub fn from_name(name: &str) -> Option<Self> {
         match name {
             "u" => Some(Advect::U),
@@ -140,16 +152,12 @@ impl Model {
         let mut s = match self.lans {
             None => "ns".to_string(),
             Some(l) => {
-                let form = match l.form {
-                    LansForm::Paper => "paper",
-                    LansForm::Difference => "difference",
-                };
-                let advect = match l.advect {
-                    Advect::U => "u",
-                    Advect::Ubar => "ubar",
-                };
                 let shepard = if l.shepard { ", shepard" } else { "" };
-                format!("lans({form}, advect {advect}{shepard})")
+                format!(
+                    "lans({}, advect {}{shepard})",
+                    l.form.name(),
+                    l.advect.name()
+                )
             }
         };
         if let Some(d) = self.density_diffusion {

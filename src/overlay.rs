@@ -69,8 +69,7 @@ impl FinishedRun {
 
     /// The (t, value) pairs of one series column.
     pub fn column(&self, name: &str) -> Option<Vec<(f64, f64)>> {
-        let i = self.columns.iter().position(|c| c == name)?;
-        Some(self.rows.iter().map(|r| (r[0], r[i])).collect())
+        series::column(&self.columns, &self.rows, name)
     }
 }
 

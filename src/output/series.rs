@@ -46,9 +46,14 @@ impl SeriesWriter {
 
     /// The (t, value) pairs of one column.
     pub fn column(&self, name: &str) -> Option<Vec<(f64, f64)>> {
-        let i = self.columns.iter().position(|c| c == name)?;
-        Some(self.rows.iter().map(|r| (r[0], r[i])).collect())
+        column(&self.columns, &self.rows, name)
     }
+}
+
+/// The (t, value) pairs of the column `name` of a series (t is column 0).
+pub fn column(columns: &[String], rows: &[Vec<f64>], name: &str) -> Option<Vec<(f64, f64)>> {
+    let i = columns.iter().position(|c| c == name)?;
+    Some(rows.iter().map(|r| (r[0], r[i])).collect())
 }
 
 /// Reads a `series.csv` back: its columns and rows.
