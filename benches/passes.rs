@@ -34,13 +34,14 @@ fn passes(c: &mut Criterion) {
         .sample_size(10)
         .measurement_time(Duration::from_secs(3));
 
-    let (mut ps, grid, pl) = setup_with(TARGET, "gaussian", &[]);
+    let (mut ps, grid, mut pl) = setup_with(TARGET, "gaussian", &[]);
     report("passes_40k", &ps, &grid);
     group.throughput(Throughput::Elements(ps.len() as u64));
     group.bench_function("continuity_ns", |b| {
         b.iter(|| pl.continuity(&mut ps, black_box(&grid)))
     });
-    let (mut ps, grid, pl) = setup_with(TARGET, "gaussian", &[("density_diffusion", "fourtakas")]);
+    let (mut ps, grid, mut pl) =
+        setup_with(TARGET, "gaussian", &[("density_diffusion", "fourtakas")]);
     group.bench_function("continuity_delta_sph", |b| {
         b.iter(|| pl.continuity(&mut ps, black_box(&grid)))
     });

@@ -71,6 +71,10 @@ pub struct Pipeline {
     pub bodies: bool,
     /// P / rho^2 per particle, written by the eos pass.
     p_rho2: Vec<f64>,
+    /// V = m / rho per particle, written at the start of each pass that
+    /// sums V_b (continuity with density diffusion, the filter) so that the
+    /// pair loops do not divide; the LANS momentum sum reads the filter's.
+    volume: Vec<f64>,
     /// The filtered velocity ubar (eq. 15) per particle, written by the
     /// filter pass (empty when it does not run).
     pub ubar: Vec<Vector>,
@@ -94,6 +98,7 @@ impl Pipeline {
             model: scene.model,
             bodies: !scene.bodies.is_empty(),
             p_rho2: Vec::new(),
+            volume: Vec::new(),
             ubar: Vec::new(),
             drift_correction: Vec::new(),
         }
@@ -158,9 +163,13 @@ impl Pipeline {
     /// The continuity pass (eq. 6, and density diffusion if the model has
     /// it): d rho/dt of every particle, with the velocities `ps.vel_half`.
     /// `grid` must hold the particles' neighbours.
-    pub fn continuity(&self, ps: &mut Particles, grid: &Grid) {
+    pub fn continuity(&mut self, ps: &mut Particles, grid: &Grid) {
+        let diffusion = self.model.density_diffusion.is_some();
+        if diffusion {
+            self.refresh_volume(ps);
+        }
         with_kernel!(self, k => {
-            if self.model.density_diffusion.is_some() {
+            if diffusion {
                 continuity::<_, true>(&k, self, ps, grid)
             } else {
                 continuity::<_, false>(&k, self, ps, grid)
@@ -174,6 +183,7 @@ impl Pipeline {
         if !self.model.filter_pass() {
             return;
         }
+        self.refresh_volume(ps);
         let mut ubar = std::mem::take(&mut self.ubar);
         let mut corr = std::mem::take(&mut self.drift_correction);
         ubar.resize(ps.len(), Vector::zeros());
@@ -211,6 +221,16 @@ impl Pipeline {
         })
     }
 
+    /// V_b = m_b / rho_b of every particle at the current densities.
+    fn refresh_volume(&mut self, ps: &Particles) {
+        self.volume.resize(ps.len(), 0.0);
+        self.volume
+            .par_iter_mut()
+            .zip(ps.mass.par_iter().zip(ps.rho.par_iter()))
+            .with_min_len(CHUNK)
+            .for_each(|(v, (m, r))| *v = m / r);
+    }
+
     /// Pass 1: the equation of state (method.md eq. 8, or Tait).
     pub fn eos_pass(&mut self, ps: &mut Particles) {
         let (rho0, c) = (self.rho0, self.c);
@@ -246,6 +266,7 @@ fn continuity<K: Kernel, const DIFFUSION: bool>(
     let support2 = pl.support() * pl.support();
     let eta2 = 0.01 * pl.h * pl.h;
     let (pos, vel, mass, rho, kind) = (&ps.pos, &ps.vel_half, &ps.mass, &ps.rho, &ps.kind);
+    let volume = &pl.volume;
     let (delta_hc, hydro) = match pl.model.density_diffusion {
         Some(d) => (
             d.delta * pl.h * pl.c,
@@ -270,10 +291,9 @@ fn continuity<K: Kernel, const DIFFUSION: bool>(
                 sum += continuity::density_rate(mass[b], &(va - vel[b]), &grad);
                 if DIFFUSION {
                     let fluid_b = (kind[b] == Kind::Fluid) as i32 as f64;
-                    let v_b = mass[b] / rho[b];
                     diff += fluid_b
                         * diffusion::density_diffusion(
-                            v_b, rho_a, rho[b], hydro, &g, &r_ab, r2, eta2, &grad,
+                            volume[b], rho_a, rho[b], hydro, &g, &r_ab, r2, eta2, &grad,
                         );
                 }
             });
@@ -301,6 +321,7 @@ fn filter<K: Kernel, const XSPH: bool>(
 ) {
     let support2 = pl.support() * pl.support();
     let (pos, vel, mass, rho) = (&ps.pos, &ps.vel_half, &ps.mass, &ps.rho);
+    let volume = &pl.volume;
     let shepard = pl.model.lans.is_some_and(|l| l.shepard);
     let advect_ubar = (pl.model.lans.is_some_and(|l| l.advect == Advect::Ubar)) as i32 as f64;
     let epsilon = pl.model.xsph.unwrap_or(0.0);
@@ -315,7 +336,7 @@ fn filter<K: Kernel, const XSPH: bool>(
             let mut xsph = Vector::zeros();
             grid.for_each_neighbour(a, pos, support2, |b, _r_ab, r2| {
                 let w = k.w_sq(r2);
-                let (su, sw) = lans::filter(mass[b] / rho[b], &vel[b], w);
+                let (su, sw) = lans::filter(volume[b], &vel[b], w);
                 sum += su;
                 weight += sw;
                 if XSPH {
@@ -357,7 +378,7 @@ fn momentum<K: Kernel, const VISCOUS: bool, const LANS: bool, const AV: bool>(
         .is_some_and(|l| l.form == LansForm::Difference)) as i32 as f64;
     let (pos, vel, rho, mass, kind) = (&ps.pos, &ps.vel_half, &ps.rho, &ps.mass, &ps.kind);
     let p_rho2 = &pl.p_rho2;
-    let ubar = &pl.ubar;
+    let (ubar, volume) = (&pl.ubar, &pl.volume);
     ps.acc
         .par_iter_mut()
         .enumerate()
@@ -392,7 +413,7 @@ fn momentum<K: Kernel, const VISCOUS: bool, const LANS: bool, const AV: bool>(
                     );
                 }
                 if LANS {
-                    let (t, one) = lans::term(m_b / rho[b], &va, &ubar[b], &grad);
+                    let (t, one) = lans::term(volume[b], &va, &ubar[b], &grad);
                     lans_sum += t;
                     grad_one += one;
                 }
