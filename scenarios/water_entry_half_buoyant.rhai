@@ -77,3 +77,17 @@ compare(#{
     t_column: "t_s_from_release", value_column: "penetration_m",
     axes: "si", style: "line",
 });
+
+// The project's headline chart: `splashdown sweep` on this scene, with no
+// --vary, runs every variant at every spacing (D/dx = 5.5 to 22) and
+// plots each error against the wall time it cost.
+sweep(#{
+    dx: [0.02, 0.014, 0.01, 0.007, 0.005],
+    variants: [
+        #{ label: "NS (eq. 7)", model: "ns" },
+        #{ label: "LANS, paper form", model: "lans", lans_form: "paper" },
+        #{ label: "LANS, difference form", model: "lans", lans_form: "difference" },
+        #{ label: "NS + delta-SPH (Fourtakas)", model: "ns", density_diffusion: "fourtakas" },
+        #{ label: "NS + artificial viscosity", model: "ns", alpha: 0.01 },
+    ],
+});

@@ -3,8 +3,10 @@
 //! Every step the run checks that positions, velocities, densities and
 //! rates are finite, that no particle has left the domain, that the fluid's
 //! density deviation stays below the scene's limit and that the time step
-//! has not collapsed. The first failure found (lowest particle index, so
-//! the verdict does not depend on the thread count) stops the run.
+//! has not collapsed; where the scene asks, also that no particle has gone
+//! through a wall and that the total energy has not grown (`crate::energy`).
+//! The first failure found (lowest particle index, so the verdict does not
+//! depend on the thread count) stops the run.
 
 use crate::particles::{Kind, Particles};
 use rayon::prelude::*;
@@ -46,6 +48,20 @@ pub fn first_escaped(ps: &Particles, domain: &[f64; 4]) -> Option<usize> {
             ps.kind[i] != Kind::Wall
                 && !(x.x >= domain[0] && x.x <= domain[2] && x.y >= domain[1] && x.y <= domain[3])
         })
+}
+
+/// How far (m) `x` is beyond the tank faces [x0, y0, x1] (left wall,
+/// floor, right wall; negative inside).
+pub fn beyond_walls(x: &crate::dim::Vector, faces: &[f64; 3]) -> f64 {
+    (faces[0] - x.x).max(x.x - faces[2]).max(faces[1] - x.y)
+}
+
+/// The first moving particle more than `depth` beyond the tank faces.
+pub fn first_through_wall(ps: &Particles, faces: &[f64; 3], depth: f64) -> Option<usize> {
+    (0..ps.len())
+        .into_par_iter()
+        .with_min_len(1024)
+        .find_first(|&i| ps.kind[i] != Kind::Wall && beyond_walls(&ps.pos[i], faces) > depth)
 }
 
 /// max |rho/rho0 - 1| over fluid particles, and the particle where it is

@@ -131,7 +131,14 @@ pub struct StepLimits {
 impl StepLimits {
     /// The largest stable dt for the given largest speed and acceleration.
     pub fn dt(&self, u_max: f64, a_max: f64) -> f64 {
-        let cfl = self.cfl * self.h / (self.c + u_max);
+        self.limit(u_max, a_max).0
+    }
+
+    /// The largest stable dt and which of the three limits sets it:
+    /// acoustic cfl h / (c + |u|max), force cfl sqrt(h / |a|max), viscous
+    /// cfl h^2 / (2 nu).
+    pub fn limit(&self, u_max: f64, a_max: f64) -> (f64, &'static str) {
+        let acoustic = self.cfl * self.h / (self.c + u_max);
         let force = if a_max > 0.0 {
             self.cfl * (self.h / a_max).sqrt()
         } else {
@@ -142,7 +149,13 @@ impl StepLimits {
         } else {
             f64::INFINITY
         };
-        cfl.min(force).min(visc)
+        if acoustic <= force && acoustic <= visc {
+            (acoustic, "acoustic")
+        } else if force <= visc {
+            (force, "force")
+        } else {
+            (visc, "viscous")
+        }
     }
 }
 

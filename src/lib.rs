@@ -20,12 +20,19 @@
 //!   [`run`] job compares with the [`reference`] data and writes the
 //!   [`output`]s: `series.csv`, `summary.json`, plots and snapshots.
 //!
+//! - the harness runs a scene many times: [`sweep`] (error against wall
+//!   time over variants and resolutions, with the observed order of
+//!   convergence) and [`stability`] (stiff and extreme cases, each with the
+//!   verdict it expects, judged by the [`health`] bounds and the [`energy`]
+//!   drift).
+//!
 //! Every pass is a gather in a fixed order, so results do not depend on the
 //! number of threads.
 
 pub mod body;
 pub mod boundary;
 pub mod dim;
+pub mod energy;
 pub mod error;
 pub mod health;
 pub mod integrator;
@@ -43,6 +50,8 @@ pub mod run;
 pub mod scene;
 pub mod setup;
 pub mod simulation;
+pub mod stability;
+pub mod sweep;
 
 pub use error::{Error, InputError};
 pub use scene::Scene;

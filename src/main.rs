@@ -38,15 +38,48 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
-    /// Draw finished runs of one scene (e.g. NS and LANS) on one set of
-    /// comparison plots, and print their errors side by side.
+    /// Redraw the plots of a run's, a sweep's or a stability folder in
+    /// place; or, given several run folders of one scene (e.g. NS and LANS),
+    /// draw them on one set of comparison plots in --out and print their
+    /// errors side by side.
     Plot {
-        /// Run folders written by `run`.
+        /// Folders written by `run`, `sweep` or `stability`.
         #[arg(required = true)]
         runs: Vec<PathBuf>,
-        /// Output folder for the plots.
-        #[arg(long, default_value = "runs/plot")]
-        out: PathBuf,
+        /// Output folder of an overlay (default: runs/plot).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Run the stiff and extreme cases (default: scenarios/stability/*.rhai)
+    /// and write the verdict of each (stability.csv, stability.md).
+    Stability {
+        /// Case scripts (default: every scenarios/stability/*.rhai).
+        scenes: Vec<PathBuf>,
+        /// Output folder (default: runs/stability/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads of each run (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Run a scene once per variant and resolution and report error against
+    /// wall time (sweep.csv, error_vs_runtime.png, sweep.md).
+    Sweep {
+        /// The scene script (.rhai).
+        scene: PathBuf,
+        /// A parameter and its values, NAME=V1,V2,... (default: the scene's
+        /// own sweep(...) declaration).
+        #[arg(long = "vary", value_name = "NAME=V1,V2,...")]
+        vary: Vec<String>,
+        /// Override a parameter in every run.
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        set: Vec<String>,
+        /// Output folder (default: runs/<scene file stem>_sweep/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads of each run (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
     },
     /// Parse and validate a scene, and print what would run.
     Check {
@@ -82,22 +115,122 @@ fn main() -> ExitCode {
             }
             Err(e) => fail(e.into()),
         },
-        Command::Plot { runs, out } => match splashdown::overlay::plot(&runs, &out) {
-            Ok(results) => {
-                for (run, errors) in &results {
-                    println!("{} ({})", run.label, run.dir.display());
-                    for e in errors {
-                        println!(
-                            "  {} vs {}: {} = {:.4e} {} over {} points",
-                            e.quantity, e.reference, e.metric, e.value, e.unit, e.points
-                        );
+        Command::Plot { runs, out: None } if runs.len() == 1 => {
+            match splashdown::overlay::redraw(&runs[0]) {
+                Ok(drawn) => {
+                    for d in drawn {
+                        println!("{d}");
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(e),
+            }
+        }
+        Command::Stability {
+            scenes,
+            out,
+            threads,
+        } => {
+            if threads == Some(0) {
+                return fail(InputError::new("stability", "--threads must be at least 1").into());
+            }
+            let planned = match splashdown::stability::plan(&scenes) {
+                Ok(p) => p,
+                Err(e) => return fail(e),
+            };
+            let out = out.unwrap_or_else(|| PathBuf::from("runs/stability"));
+            eprintln!("stability: {} cases into {}", planned.len(), out.display());
+            match splashdown::with_threads(threads, || {
+                splashdown::stability::stability(&planned, &out, true)
+            }) {
+                Ok(verdicts) => {
+                    let bad: Vec<&str> = verdicts
+                        .iter()
+                        .filter(|v| !v.as_expected)
+                        .map(|v| v.case.as_str())
+                        .collect();
+                    eprintln!(
+                        "stability: {} of {} cases as expected{}; stability.csv and stability.md in {}",
+                        verdicts.len() - bad.len(),
+                        verdicts.len(),
+                        if bad.is_empty() {
+                            String::new()
+                        } else {
+                            format!(" (not: {})", bad.join(", "))
+                        },
+                        out.display()
+                    );
+                    if bad.is_empty() {
+                        ExitCode::SUCCESS
+                    } else {
+                        ExitCode::from(EXIT_UNSTABLE)
                     }
                 }
-                println!("plots in {}", out.display());
-                ExitCode::SUCCESS
+                Err(e) => fail(e),
             }
-            Err(e) => fail(e),
-        },
+        }
+        Command::Plot { runs, out } => {
+            let out = out.unwrap_or_else(|| PathBuf::from("runs/plot"));
+            match splashdown::overlay::plot(&runs, &out) {
+                Ok(results) => {
+                    for (run, errors) in &results {
+                        println!("{} ({})", run.label, run.dir.display());
+                        for e in errors {
+                            println!(
+                                "  {} vs {}: {} = {:.4e} {} over {} points",
+                                e.quantity, e.reference, e.metric, e.value, e.unit, e.points
+                            );
+                        }
+                    }
+                    println!("plots in {}", out.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(e),
+            }
+        }
+        Command::Sweep {
+            scene,
+            vary,
+            set,
+            out,
+            threads,
+        } => {
+            if threads == Some(0) {
+                return fail(InputError::new(&scene, "--threads must be at least 1").into());
+            }
+            let planned = parse_overrides(&set)
+                .and_then(|base| Ok((base, splashdown::sweep::parse_vary(&vary)?)))
+                .map_err(|msg| Error::from(InputError::new(&scene, msg)))
+                .and_then(|(base, vary)| splashdown::sweep::plan(&scene, &base, &vary));
+            let planned = match planned {
+                Ok(p) => p,
+                Err(e) => return fail(e),
+            };
+            let stem = scene
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "scene".into());
+            let out = out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{stem}_sweep")));
+            eprintln!("sweep: {} runs into {}", planned.len(), out.display());
+            match splashdown::with_threads(threads, || {
+                splashdown::sweep::sweep(&planned, &out, true)
+            }) {
+                Ok(outcome) => {
+                    eprintln!(
+                        "sweep: {} runs, {} unstable; sweep.csv, sweep.md and error_vs_runtime.png in {}",
+                        outcome.rows.len(),
+                        outcome.rows.iter().filter(|r| !r.healthy()).count(),
+                        out.display()
+                    );
+                    if outcome.healthy {
+                        ExitCode::SUCCESS
+                    } else {
+                        ExitCode::from(EXIT_UNSTABLE)
+                    }
+                }
+                Err(e) => fail(e),
+            }
+        }
         Command::Run {
             scene,
             out,
@@ -113,6 +246,9 @@ fn main() -> ExitCode {
                 Err(e) => return fail(e.into()),
             };
             let out = out.unwrap_or_else(|| PathBuf::from("runs").join(&s.name));
+            for w in s.warnings() {
+                eprintln!("{}: warning: {w}", scene.display());
+            }
             let opts = RunOptions {
                 out: out.clone(),
                 progress: !quiet,

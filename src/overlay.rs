@@ -98,3 +98,35 @@ pub fn plot(dirs: &[PathBuf], out: &Path) -> Result<Vec<(FinishedRun, Vec<ErrorE
     }
     Ok(runs.into_iter().zip(result).collect())
 }
+
+/// `plot DIR`: redraws the plots of one folder in place, from its CSV
+/// files. A sweep's folder gets `error_vs_runtime*.png` and every run's
+/// plots, a stability folder `energy_drift.png` and every case's plots, a
+/// run's folder its comparison plots. Returns what it drew.
+pub fn redraw(dir: &Path) -> Result<Vec<String>, Error> {
+    let mut drawn = Vec::new();
+    let mut runs: Vec<PathBuf> = Vec::new();
+    if dir.join("sweep.csv").is_file() {
+        let rows = crate::sweep::read_csv(dir)?;
+        for p in crate::sweep::plots(&rows, dir)? {
+            drawn.push(p.display().to_string());
+        }
+        runs.extend(rows.iter().map(|r| dir.join(&r.run)));
+    } else if dir.join("stability.csv").is_file() {
+        let cases = crate::stability::read_cases(dir)?;
+        let p = crate::stability::energy_plot(dir, &cases)?;
+        drawn.push(p.display().to_string());
+        runs.extend(cases.iter().map(|c| dir.join(c)));
+    } else {
+        runs.push(dir.to_path_buf());
+    }
+    for run in runs {
+        if !run.join("summary.json").is_file() && run != dir {
+            drawn.push(format!("{}: no summary.json, skipped", run.display()));
+            continue;
+        }
+        plot(std::slice::from_ref(&run), &run)?;
+        drawn.push(format!("{}: comparison plots", run.display()));
+    }
+    Ok(drawn)
+}

@@ -17,7 +17,19 @@ pub fn sample(scene: &Scene, sim: &Simulation) -> Vec<f64> {
         }
     }
     let (dev, _) = crate::health::max_density_deviation(ps, scene.fluid.rho0);
-    let mut row = vec![t, sim.dt_limit, kinetic, dev];
+    let e = sim.energy();
+    let total = e.total();
+    let drift = (total - sim.energy0) / sim.energy0;
+    let mut row = vec![
+        t,
+        sim.dt_limit,
+        kinetic,
+        dev,
+        e.potential,
+        e.elastic,
+        total,
+        drift,
+    ];
     for b in &sim.bodies {
         row.extend([
             b.centre.x, b.centre.y, b.vel.x, b.vel.y, b.omega, b.force.x, b.force.y,

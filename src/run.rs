@@ -155,6 +155,7 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
         t_final: scene.run.time_origin + sim.t,
         dt_first: sim.dt_first,
         dt_min: sim.dt_min,
+        dt_min_limit: sim.dt_min_limit.into(),
         max_density_deviation: max_dev,
         time_split_seconds: TimeSplit {
             neighbours: timings.neighbours.as_secs_f64(),
@@ -202,9 +203,11 @@ fn blank_summary(scene: &Scene) -> Summary {
         sound_speed: scene.fluid.c,
         dt_first: 0.0,
         dt_min: 0.0,
+        dt_min_limit: String::new(),
         max_density_deviation: 0.0,
         time_split_seconds: TimeSplit::default(),
         outputs: Vec::new(),
+        warnings: scene.warnings(),
     }
 }
 
@@ -295,6 +298,7 @@ pub fn comparison_plots(
                 } else {
                     plot::Style::Markers
                 },
+                point_labels: Vec::new(),
             });
         }
         let Some((c, (ts, t0, vs))) = axes else {
@@ -310,6 +314,7 @@ pub fn comparison_plots(
                         .map(|&(t, v)| ((t - t0) / ts, v / vs))
                         .collect(),
                     style: plot::Style::Line,
+                    point_labels: Vec::new(),
                 });
             }
         }
@@ -347,6 +352,7 @@ fn body_force_plot(scene: &Scene, series: &SeriesWriter, dir: &Path) -> Result<S
                 label: q.to_string(),
                 points,
                 style: plot::Style::Line,
+                point_labels: Vec::new(),
             })
         })
         .collect();
@@ -433,6 +439,9 @@ pub fn describe(scene: &Scene) -> String {
         scene.run.time_origin, scene.run.t_end, scene.run.output_every
     );
     s += &format!("model        {}\n", scene.model.label());
+    for w in scene.warnings() {
+        s += &format!("warning      {w}\n");
+    }
     s += &format!("passes       {}\n", pipeline.terms().join(", "));
     s += &format!("series       {}\n", scene.series_columns().join(", "));
     for c in &scene.comparisons {

@@ -8,7 +8,9 @@
 //! The initial density follows from the hydrostatic pressure through the
 //! equation of state, rho = EOS^-1(rho0 |g| (surface - y)) (method.md §6),
 //! and each particle's mass is its density times its lattice cell's area,
-//! so density and particle volume agree at the start.
+//! so density and particle volume agree at the start. A jittered start
+//! (`Scene::jitter`) then moves each fluid particle off its site by a
+//! random offset, keeping the site's density and mass.
 
 use crate::body::Body;
 use crate::boundary;
@@ -41,6 +43,11 @@ pub fn particles(scene: &Scene) -> Particles {
     };
     let mut ps = Particles::default();
     let bodies = bodies(scene);
+    let mut jitter = scene.jitter.map(|(fraction, seed)| {
+        let mut random = SplitMix(seed);
+        let amplitude = fraction * scene.dx;
+        move || Vector::new(random.symmetric(), random.symmetric()) * amplitude
+    });
     for b in &scene.blocks {
         let nx = (((b.x1 - b.x0) / scene.dx).round() as usize).max(1);
         let ny = (((b.y1 - b.y0) / scene.dx).round() as usize).max(1);
@@ -49,7 +56,11 @@ pub fn particles(scene: &Scene) -> Particles {
             let y = b.y0 + (j as f64 + 0.5) * sy;
             let rho = density(b.surface, y);
             for i in 0..nx {
-                let x = Vector::new(b.x0 + (i as f64 + 0.5) * sx, y);
+                let site = Vector::new(b.x0 + (i as f64 + 0.5) * sx, y);
+                let x = match jitter.as_mut() {
+                    Some(offset) => site + offset(),
+                    None => site,
+                };
                 if !inside_body(&bodies, &x, 0.5 * scene.dx) {
                     ps.push(Kind::Fluid, x, rho, rho * sx * sy);
                 }
@@ -91,4 +102,22 @@ pub fn particles(scene: &Scene) -> Particles {
         }
     }
     ps
+}
+
+/// SplitMix64: a small deterministic generator for the jittered start.
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [-1, 1).
+    fn symmetric(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
 }

@@ -2,6 +2,7 @@
 //! the step that advances them (neighbours -> passes -> integration -> health).
 
 use crate::body::{self, Body};
+use crate::energy::Accounting;
 use crate::health::{self, Unstable};
 use crate::integrator::{self, StepLimits};
 use crate::neighbours::Grid;
@@ -44,7 +45,17 @@ pub struct Simulation {
     pub domain: [f64; 4],
     pub max_density_deviation_limit: f64,
     pub min_dt: f64,
+    /// Which limit set the smallest dt (`StepLimits::limit`).
+    pub dt_min_limit: &'static str,
     pub timings: Timings,
+    /// How energy is measured, and the total energy at the start (J/m).
+    pub accounting: Accounting,
+    pub energy0: f64,
+    /// Stop when (E - E0) / E0 exceeds this (checked every step).
+    pub max_energy_drift: Option<f64>,
+    /// Stop when a moving particle is this far (m) beyond the tank's inner
+    /// faces [x0, y0, x1] (checked every step).
+    pub max_wall_penetration: Option<(f64, [f64; 3])>,
 }
 
 impl Simulation {
@@ -60,6 +71,14 @@ impl Simulation {
             c: scene.fluid.c,
             nu: scene.fluid.mu / scene.fluid.rho0,
         };
+        let f = &scene.fluid;
+        let accounting = Accounting::new(f.eos, f.rho0, f.c, f.gravity(), &particles);
+        let max_wall_penetration = scene.health.max_wall_penetration.and_then(|d| {
+            scene
+                .tank
+                .as_ref()
+                .map(|t| (d, [t.x0, t.y0, t.x0 + t.width]))
+        });
         let mut sim = Simulation {
             particles,
             bodies,
@@ -75,8 +94,14 @@ impl Simulation {
             domain: scene.domain(),
             max_density_deviation_limit: scene.health.max_density_deviation,
             min_dt: 0.0,
+            dt_min_limit: "acoustic",
             timings: Timings::default(),
+            accounting,
+            energy0: 0.0,
+            max_energy_drift: scene.health.max_energy_drift,
+            max_wall_penetration,
         };
+        sim.energy0 = sim.energy().total();
         sim.check_positions()?;
         sim.evaluate();
         sim.check_state()?;
@@ -203,6 +228,16 @@ impl Simulation {
         Ok(dt)
     }
 
+    /// The energy of the current state (see `crate::energy`).
+    pub fn energy(&self) -> crate::energy::Energy {
+        self.accounting.measure(&self.particles, &self.bodies)
+    }
+
+    /// (E - E0) / E0 of the current state.
+    pub fn energy_drift(&self) -> f64 {
+        (self.energy().total() - self.energy0) / self.energy0
+    }
+
     fn when(&self) -> String {
         format!("t = {:.6} s after the start (step {})", self.t, self.steps)
     }
@@ -272,9 +307,40 @@ impl Simulation {
                 ),
             });
         }
+        if let Some((depth, faces)) = self.max_wall_penetration {
+            if let Some(i) = health::first_through_wall(ps, &faces, depth) {
+                return Err(Unstable {
+                    reason: format!(
+                        "{} is {:.3e} m beyond the tank's walls (limit {depth:.3e} m) at {}",
+                        health::describe(ps, i),
+                        health::beyond_walls(&ps.pos[i], &faces),
+                        self.when()
+                    ),
+                });
+            }
+        }
+        if let Some(limit) = self.max_energy_drift {
+            let drift = self.energy_drift();
+            // A NaN drift fails too.
+            if drift.is_nan() || drift > limit {
+                return Err(Unstable {
+                    reason: format!(
+                        "the total energy grew by {:.3e} of its initial {:.4e} J/m (limit {limit}) at {}",
+                        drift,
+                        self.energy0,
+                        self.when()
+                    ),
+                });
+            }
+        }
+        let ps = &self.particles;
         let (u_max, a_max) = integrator::extremes(ps);
-        self.dt_limit = self.limits.dt(u_max, a_max);
-        self.dt_min = self.dt_min.min(self.dt_limit);
+        let (dt_limit, which) = self.limits.limit(u_max, a_max);
+        self.dt_limit = dt_limit;
+        if dt_limit < self.dt_min {
+            self.dt_min = dt_limit;
+            self.dt_min_limit = which;
+        }
         if self.steps > 0 && self.dt_limit < self.min_dt {
             return Err(Unstable {
                 reason: format!(

@@ -43,6 +43,8 @@ pub enum Style {
     Markers,
     /// A dashed line through the points.
     Dashed,
+    /// A solid line with a filled circle at each point.
+    LineMarkers,
 }
 
 /// One labelled data series on a line plot.
@@ -54,6 +56,8 @@ pub struct Curve {
     pub points: Vec<(f64, f64)>,
     /// How the curve is drawn.
     pub style: Style,
+    /// Text written beside each point (empty: none), e.g. a resolution.
+    pub point_labels: Vec<String>,
 }
 
 /// A plot failed to draw or write; the message names the file.
@@ -545,15 +549,19 @@ where
         .light_line_style(RGBColor(240, 240, 240))
         .draw()?;
 
-    for (index, (curve, points)) in curves.iter().zip(usable).enumerate() {
+    for (index, (curve, drawable)) in curves.iter().zip(usable).enumerate() {
         let colour = CURVE_COLOURS[index % CURVE_COLOURS.len()];
         let line = colour.stroke_width(2);
-        let points = points.iter().copied();
+        let points = drawable.iter().copied();
         let series = match curve.style {
             Style::Line => chart.draw_series(LineSeries::new(points, line))?,
             Style::Dashed => chart.draw_series(DashedLineSeries::new(points, 10, 6, line))?,
             Style::Markers => {
                 chart.draw_series(points.map(|p| Circle::new(p, 4, colour.filled())))?
+            }
+            Style::LineMarkers => {
+                chart.draw_series(points.clone().map(|p| Circle::new(p, 4, colour.filled())))?;
+                chart.draw_series(LineSeries::new(points, line))?
             }
         };
         if curve.label.is_empty() {
@@ -573,7 +581,24 @@ where
             Style::Markers => {
                 series.legend(move |(x, y)| Circle::new((x + 12, y), 4, colour.filled()))
             }
+            Style::LineMarkers => series.legend(move |(x, y)| {
+                EmptyElement::at((x, y))
+                    + PathElement::new(vec![(0, 0), (24, 0)], colour.stroke_width(2))
+                    + Circle::new((12, 0), 4, colour.filled())
+            }),
         };
+    }
+
+    // Point labels pair with the points only when none was skipped.
+    for (index, (curve, drawable)) in curves.iter().zip(usable).enumerate() {
+        if curve.point_labels.is_empty() || curve.point_labels.len() != drawable.len() {
+            continue;
+        }
+        let colour = CURVE_COLOURS[index % CURVE_COLOURS.len()];
+        let font = (FONT, 14).into_font().color(&colour);
+        chart.draw_series(drawable.iter().zip(&curve.point_labels).map(|(&p, text)| {
+            EmptyElement::at(p) + Text::new(text.clone(), (6, -18), font.clone())
+        }))?;
     }
 
     if curves.iter().any(|c| !c.label.is_empty()) {
@@ -1060,6 +1085,7 @@ mod tests {
                 label: "sin t".into(),
                 points: sine,
                 style: Style::Line,
+                point_labels: Vec::new(),
             },
             Curve {
                 label: "with gaps".into(),
@@ -1070,6 +1096,7 @@ mod tests {
                     (9.0, -0.5),
                 ],
                 style: Style::Markers,
+                point_labels: Vec::new(),
             },
         ];
         for (name, log_log) in [("linear.png", false), ("loglog.png", true)] {
@@ -1091,19 +1118,26 @@ mod tests {
             label: "nan".into(),
             points: vec![(f64::NAN, 1.0), (2.0, f64::NAN)],
             style: Style::Dashed,
+            point_labels: Vec::new(),
         }];
         let nan_path = dir.join("nan.png");
         line_plot(&nan_path, "All NaN", "x", "y", &all_nan, true).unwrap();
         assert_png(&nan_path);
 
-        let single: Vec<_> = [Style::Line, Style::Dashed, Style::Markers]
-            .into_iter()
-            .map(|style| Curve {
-                label: format!("{style:?}"),
-                points: vec![(1.0, 2.0)],
-                style,
-            })
-            .collect();
+        let single: Vec<_> = [
+            Style::Line,
+            Style::Dashed,
+            Style::Markers,
+            Style::LineMarkers,
+        ]
+        .into_iter()
+        .map(|style| Curve {
+            label: format!("{style:?}"),
+            points: vec![(1.0, 2.0)],
+            style,
+            point_labels: vec!["a point".into()],
+        })
+        .collect();
         for log_log in [false, true] {
             let path = dir.join(format!("single-{log_log}.png"));
             line_plot(&path, "One point", "x", "y", &single, log_log).unwrap();
@@ -1114,6 +1148,7 @@ mod tests {
             label: "constant".into(),
             points: (0..10).map(|i| (f64::from(i), 1e5)).collect(),
             style: Style::Line,
+            point_labels: Vec::new(),
         }];
         let constant_path = dir.join("constant.png");
         line_plot(&constant_path, "Constant", "x", "p", &constant, false).unwrap();

@@ -68,10 +68,15 @@ pub struct Summary {
     /// The first step's stability limit and the smallest one seen (s).
     pub dt_first: f64,
     pub dt_min: f64,
+    /// Which limit set dt_min: "acoustic", "force" or "viscous".
+    pub dt_min_limit: String,
     /// Largest max |rho/rho0 - 1| over the output instants.
     pub max_density_deviation: f64,
     pub time_split_seconds: TimeSplit,
     pub outputs: Vec<String>,
+    /// What `Scene::warnings` found (a sound speed too low, a Courant
+    /// number above 1).
+    pub warnings: Vec<String>,
 }
 
 impl Summary {

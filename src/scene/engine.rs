@@ -7,6 +7,7 @@
 //! called from, so later validation points at the line to change.
 
 use super::params::{Overrides, Param, ParamValue, Params};
+use super::study::{BoundOf, Case, Expect, SeriesBound, Sweep, Variant};
 use super::{Block, Comparison, Fluid, HealthLimits, Line, Probe, RunControl, Scene, Tank};
 use crate::body::{BodySpec, Motion, Shape};
 use crate::error::{nearest, InputError};
@@ -18,7 +19,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 /// Every function the scene language registers (for suggestions and docs).
-pub const FUNCTIONS: [&str; 25] = [
+pub const FUNCTIONS: [&str; 33] = [
     "param",
     "spacing",
     "kernel",
@@ -44,6 +45,14 @@ pub const FUNCTIONS: [&str; 25] = [
     "compare",
     "max_density_deviation",
     "domain",
+    "max_energy_drift",
+    "max_wall_penetration",
+    "jitter",
+    "sweep",
+    "expect",
+    "expect_final",
+    "expect_max",
+    "variant",
 ];
 
 type RhaiResult<T> = Result<T, Box<EvalAltResult>>;
@@ -126,6 +135,11 @@ struct Builder {
     probes: Vec<Probe>,
     comparisons: Vec<Comparison>,
     health: HealthLimits,
+    jitter: Option<(f64, u64)>,
+    sweep: Option<Sweep>,
+    expect: Expect,
+    series_bounds: Vec<SeriesBound>,
+    cases: Vec<Case>,
 }
 
 type Shared = Arc<Mutex<Builder>>;
@@ -322,6 +336,7 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
     );
 
     register_model(engine, b);
+    register_study(engine, b);
 
     let s = b.clone();
     let set_tank = move |ctx: &NativeCallContext, x0: f64, y0: f64, width: f64, height: f64| {
@@ -567,6 +582,298 @@ fn lans_options(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<Lans> {
         advect: Advect::from_name(advect).unwrap_or(Advect::U),
         shepard,
     })
+}
+
+/// A parameter value written as `--set` would give it.
+fn setting(ctx: &NativeCallContext, v: &Dynamic, func: &str, key: &str) -> RhaiResult<String> {
+    if let Ok(x) = v.as_float() {
+        Ok(format!("{x}"))
+    } else if let Ok(x) = v.as_int() {
+        Ok(format!("{x}"))
+    } else if let Ok(x) = v.as_bool() {
+        Ok(format!("{x}"))
+    } else if v.is_string() {
+        Ok(v.clone().into_string().unwrap_or_default())
+    } else {
+        fail(
+            ctx,
+            format!(
+                "{func}(): `{key}` must be a number, a boolean or a string, not a {}",
+                v.type_name()
+            ),
+        )
+    }
+}
+
+/// The parameter settings of a map, `#{ dx: 0.01, model: "lans" }`.
+fn settings(ctx: &NativeCallContext, spec: &rhai::Map, func: &str) -> RhaiResult<Overrides> {
+    let mut set = Overrides::new();
+    for (k, v) in spec {
+        set.insert(k.to_string(), setting(ctx, v, func, k)?);
+    }
+    Ok(set)
+}
+
+/// `sweep(#{ dx: [...], variants: [#{ label: "...", model: "lans", ... }] })`.
+fn sweep_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<Sweep> {
+    let mut sweep = Sweep {
+        line: line_of(ctx),
+        ..Sweep::default()
+    };
+    for (key, v) in spec {
+        let Some(list) = v.clone().try_cast::<rhai::Array>() else {
+            return fail(
+                ctx,
+                format!(
+                    "sweep(): `{key}` must be a list, e.g. {key}: [0.02, 0.01], not a {}",
+                    v.type_name()
+                ),
+            );
+        };
+        if list.is_empty() {
+            return fail(ctx, format!("sweep(): the list `{key}` is empty"));
+        }
+        if key.as_str() == "variants" {
+            for item in list {
+                let Some(mut map) = item.clone().try_cast::<rhai::Map>() else {
+                    return fail(
+                        ctx,
+                        format!(
+                            "sweep(): each variant must be a map, e.g. #{{ label: \"ns\", model: \"ns\" }}, not a {}",
+                            item.type_name()
+                        ),
+                    );
+                };
+                let label = match map.remove("label") {
+                    Some(l) => text(ctx, &l, "sweep", "label")?,
+                    None => String::new(),
+                };
+                let set = settings(ctx, &map, "sweep")?;
+                let label = if label.is_empty() {
+                    set.iter()
+                        .map(|(k, v)| format!("{k}={v}"))
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                } else {
+                    label
+                };
+                if sweep.variants.iter().any(|o| o.label == label) {
+                    return fail(
+                        ctx,
+                        format!("sweep(): two variants are labelled \"{label}\""),
+                    );
+                }
+                sweep.variants.push(Variant { label, set });
+            }
+        } else {
+            let values = list
+                .iter()
+                .map(|v| setting(ctx, v, "sweep", key))
+                .collect::<RhaiResult<Vec<_>>>()?;
+            sweep.axes.push((key.to_string(), values));
+        }
+    }
+    if sweep.variants.is_empty() {
+        sweep.variants.push(Variant {
+            label: String::new(),
+            set: Overrides::new(),
+        });
+    }
+    Ok(sweep)
+}
+
+/// `expect("ok")`, `expect("unstable")`, `expect("unstable", "reason text")`.
+fn expectation(
+    ctx: &NativeCallContext,
+    func: &str,
+    verdict: &Dynamic,
+    reason: Option<&Dynamic>,
+) -> RhaiResult<Expect> {
+    let verdict = text(ctx, verdict, func, "verdict")?;
+    let unstable = match verdict.as_str() {
+        "ok" => false,
+        "unstable" => true,
+        other => {
+            return fail(
+                ctx,
+                format!("{func}(): the verdict must be \"ok\" or \"unstable\", not \"{other}\""),
+            )
+        }
+    };
+    let reason = match reason {
+        None => None,
+        Some(_) if !unstable => {
+            return fail(
+                ctx,
+                format!("{func}(): a reason is given only with \"unstable\""),
+            )
+        }
+        Some(r) => Some(text(ctx, r, func, "reason")?),
+    };
+    Ok(Expect {
+        unstable,
+        reason,
+        line: line_of(ctx),
+    })
+}
+
+/// The keys of `variant(#{...})`.
+const CASE_KEYS: [&str; 4] = ["name", "set", "expect", "reason"];
+
+fn case_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<Case> {
+    check_keys(ctx, "variant", spec, &CASE_KEYS)?;
+    let name = match spec.get("name") {
+        Some(n) => text(ctx, n, "variant", "name")?,
+        None => return fail(ctx, "variant(): give the case a `name`".into()),
+    };
+    if name.is_empty()
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    {
+        return fail(
+            ctx,
+            format!("variant(): the name \"{name}\" must be letters, digits, _ or - (it names a folder)"),
+        );
+    }
+    let set = match spec.get("set") {
+        None => Overrides::new(),
+        Some(v) => match v.clone().try_cast::<rhai::Map>() {
+            Some(m) => settings(ctx, &m, "variant")?,
+            None => {
+                return fail(
+                    ctx,
+                    format!(
+                        "variant(): `set` must be a map of parameters, not a {}",
+                        v.type_name()
+                    ),
+                )
+            }
+        },
+    };
+    let verdict = spec
+        .get("expect")
+        .cloned()
+        .unwrap_or_else(|| Dynamic::from("ok".to_string()));
+    let expect = expectation(ctx, "variant", &verdict, spec.get("reason"))?;
+    Ok(Case {
+        name,
+        set,
+        expect,
+        line: line_of(ctx),
+    })
+}
+
+/// The health bounds beyond the density limit, the disordered start, and
+/// what the sweep and stability jobs read: `sweep`, `expect`,
+/// `expect_final`, `expect_max` and `variant`.
+fn register_study(engine: &mut Engine, b: &Shared) {
+    register_positive(engine, b, "max_energy_drift", "limit", |b, v, _| {
+        b.health.max_energy_drift = Some(v)
+    });
+    register_positive(engine, b, "max_wall_penetration", "depth", |b, v, _| {
+        b.health.max_wall_penetration = Some(v)
+    });
+    let s = b.clone();
+    let set_jitter = move |ctx: &NativeCallContext, f: &Dynamic, seed: i64| -> RhaiResult<()> {
+        let f = num(ctx, f, "jitter", "fraction")?;
+        if !(0.0..0.5).contains(&f) {
+            return fail(
+                ctx,
+                format!("jitter(): the fraction of dx must be in [0, 0.5), got {f}{HINT}0.2 moves each particle by up to a fifth of dx"),
+            );
+        }
+        with(&s, |b| b.jitter = Some((f, seed as u64)));
+        Ok(())
+    };
+    let j1 = set_jitter.clone();
+    engine.register_fn(
+        "jitter",
+        move |ctx: NativeCallContext, f: Dynamic| -> RhaiResult<()> { j1(&ctx, &f, 1) },
+    );
+    engine.register_fn(
+        "jitter",
+        move |ctx: NativeCallContext, f: Dynamic, seed: i64| -> RhaiResult<()> {
+            set_jitter(&ctx, &f, seed)
+        },
+    );
+
+    let s = b.clone();
+    engine.register_fn(
+        "sweep",
+        move |ctx: NativeCallContext, spec: rhai::Map| -> RhaiResult<()> {
+            let sweep = sweep_spec(&ctx, &spec)?;
+            with(&s, |b| b.sweep = Some(sweep));
+            Ok(())
+        },
+    );
+    let s = b.clone();
+    engine.register_fn(
+        "expect",
+        move |ctx: NativeCallContext, verdict: Dynamic| -> RhaiResult<()> {
+            let e = expectation(&ctx, "expect", &verdict, None)?;
+            with(&s, |b| b.expect = e);
+            Ok(())
+        },
+    );
+    let s = b.clone();
+    engine.register_fn(
+        "expect",
+        move |ctx: NativeCallContext, verdict: Dynamic, reason: Dynamic| -> RhaiResult<()> {
+            let e = expectation(&ctx, "expect", &verdict, Some(&reason))?;
+            with(&s, |b| b.expect = e);
+            Ok(())
+        },
+    );
+    for (func, of) in [
+        ("expect_final", BoundOf::Final),
+        ("expect_max", BoundOf::Max),
+    ] {
+        let s = b.clone();
+        engine.register_fn(
+            func,
+            move |ctx: NativeCallContext,
+                  column: Dynamic,
+                  min: Dynamic,
+                  max: Dynamic|
+                  -> RhaiResult<()> {
+                let column = text(&ctx, &column, func, "column")?;
+                let min = num(&ctx, &min, func, "min")?;
+                let max = num(&ctx, &max, func, "max")?;
+                if min > max {
+                    return fail(&ctx, format!("{func}(): min = {min} is above max = {max}"));
+                }
+                let line = line_of(&ctx);
+                with(&s, |b| {
+                    b.series_bounds.push(SeriesBound {
+                        column,
+                        of,
+                        min,
+                        max,
+                        line,
+                    })
+                });
+                Ok(())
+            },
+        );
+    }
+    let s = b.clone();
+    engine.register_fn(
+        "variant",
+        move |ctx: NativeCallContext, spec: rhai::Map| -> RhaiResult<()> {
+            let c = case_spec(&ctx, &spec)?;
+            with(&s, |b| {
+                if b.cases.iter().any(|o| o.name == c.name) {
+                    return fail(
+                        &ctx,
+                        format!("variant(): a second case named \"{}\"", c.name),
+                    );
+                }
+                b.cases.push(c);
+                Ok(())
+            })
+        },
+    );
 }
 
 /// `model`, `density_diffusion`, `artificial_viscosity` and `xsph`: the
@@ -962,11 +1269,64 @@ pub fn load_source(source: &str, path: &Path, overrides: &Overrides) -> Result<S
     finish(b, path)
 }
 
+/// Every parameter a sweep or a case sets is one the script declares, and
+/// every final bound is on a series column the run writes.
+fn check_study(scene: &Scene, declared: &[String]) -> Result<(), InputError> {
+    let unknown = |name: &str, func: &str, line: Line| {
+        let near = nearest(name, declared.iter().map(String::as_str))
+            .map(|n| format!("did you mean `{n}`? "))
+            .unwrap_or_default();
+        InputError::new(
+            &scene.file,
+            format!("{func}() sets `{name}`, a parameter the scene never declares"),
+        )
+        .line(line)
+        .hint(format!("{near}declared: {}", declared.join(", ")))
+    };
+    if let Some(sw) = &scene.sweep {
+        let names = sw.axes.iter().map(|(n, _)| n);
+        for name in names.chain(sw.variants.iter().flat_map(|v| v.set.keys())) {
+            if !declared.contains(name) {
+                return Err(unknown(name, "sweep", sw.line));
+            }
+        }
+    }
+    for c in &scene.cases {
+        for name in c.set.keys() {
+            if !declared.contains(name) {
+                return Err(unknown(name, "variant", c.line));
+            }
+        }
+    }
+    let columns = scene.series_columns();
+    for b in &scene.series_bounds {
+        if !columns.contains(&b.column) {
+            return Err(InputError::new(
+                &scene.file,
+                format!(
+                    "expect_final/expect_max(): the run has no series column \"{}\"",
+                    b.column
+                ),
+            )
+            .line(b.line)
+            .hint(format!("columns: {}", columns.join(", "))));
+        }
+    }
+    if scene.health.max_wall_penetration.is_some() && scene.tank.is_none() {
+        return Err(InputError::new(
+            &scene.file,
+            "max_wall_penetration() needs a tank to measure from",
+        )
+        .hint("add tank(...) or remove max_wall_penetration()"));
+    }
+    Ok(())
+}
+
 fn finish(b: Builder, path: &Path) -> Result<Scene, InputError> {
-    let declared: Vec<&str> = b.params.iter().map(|p| p.name.as_str()).collect();
+    let declared: Vec<String> = b.params.iter().map(|p| p.name.clone()).collect();
     for name in b.overrides.keys() {
-        if !declared.contains(&name.as_str()) {
-            let near = nearest(name, declared.iter().copied())
+        if !declared.contains(name) {
+            let near = nearest(name, declared.iter().map(String::as_str))
                 .map(|n| format!("did you mean `{n}`? "))
                 .unwrap_or_default();
             return Err(InputError::new(
@@ -1012,7 +1372,13 @@ fn finish(b: Builder, path: &Path) -> Result<Scene, InputError> {
         comparisons: b.comparisons,
         health: b.health,
         model: b.model,
+        jitter: b.jitter,
+        sweep: b.sweep,
+        expect: b.expect,
+        series_bounds: b.series_bounds,
+        cases: b.cases,
     };
+    check_study(&scene, &declared)?;
     scene.validate()?;
     for c in &scene.comparisons {
         crate::reference::Reference::load(c)

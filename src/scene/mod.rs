@@ -7,6 +7,7 @@
 
 pub mod engine;
 pub mod params;
+pub mod study;
 
 use crate::body::BodySpec;
 use crate::dim::Vector;
@@ -18,6 +19,7 @@ use std::path::PathBuf;
 
 pub use engine::{load, load_source};
 pub use params::{ParamValue, Params};
+pub use study::{Case, Expect, SeriesBound, Sweep, Variant};
 
 /// Where in the script a piece of the scene was declared (1-based line).
 pub type Line = usize;
@@ -165,6 +167,12 @@ pub struct HealthLimits {
     /// Particles outside this box [x0, y0, x1, y1] have escaped; `None`
     /// means the tank widened by its own size on every side.
     pub domain: Option<[f64; 4]>,
+    /// Stop when the total energy (see `crate::energy`) has grown by more
+    /// than this fraction of its initial value; checked every step.
+    pub max_energy_drift: Option<f64>,
+    /// Stop when a fluid or body particle is further than this (m) beyond
+    /// the tank's inner faces (floor and side walls); checked every step.
+    pub max_wall_penetration: Option<f64>,
 }
 
 impl Default for HealthLimits {
@@ -173,6 +181,8 @@ impl Default for HealthLimits {
             max_density_deviation: 0.1,
             min_dt: None,
             domain: None,
+            max_energy_drift: None,
+            max_wall_penetration: None,
         }
     }
 }
@@ -201,6 +211,19 @@ pub struct Scene {
     pub probes: Vec<Probe>,
     pub comparisons: Vec<Comparison>,
     pub health: HealthLimits,
+    /// Displace each fluid particle from its lattice site by a uniform
+    /// random offset of up to this fraction of dx in x and y (fraction,
+    /// seed); the density stays that of the site.
+    pub jitter: Option<(f64, u64)>,
+    /// The sweep this scene stands for, if it declares one.
+    pub sweep: Option<Sweep>,
+    /// As a stability case: the verdict it must get, and the bounds on the
+    /// last values of its series.
+    pub expect: Expect,
+    pub series_bounds: Vec<SeriesBound>,
+    /// As a stability script: the cases it stands for (none: one case, the
+    /// scene itself).
+    pub cases: Vec<Case>,
 }
 
 /// The largest particle count a scene may ask for (about 6 GB of state).
@@ -245,6 +268,58 @@ impl Scene {
         }
     }
 
+    /// The flow speed the scene can reach (m/s): the larger of free fall
+    /// through the height of its water, sqrt(2 |g| H) (H from the lowest
+    /// block bottom to the highest block top), and the fastest body's
+    /// initial speed.
+    pub fn speed_scale(&self) -> f64 {
+        let g = self.fluid.gravity().norm();
+        let bottom = self
+            .blocks
+            .iter()
+            .map(|b| b.y0)
+            .fold(f64::INFINITY, f64::min);
+        let top = self
+            .blocks
+            .iter()
+            .map(|b| b.y1)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let fall = if top > bottom {
+            (2.0 * g * (top - bottom)).sqrt()
+        } else {
+            0.0
+        };
+        let body = self
+            .bodies
+            .iter()
+            .map(|b| (b.velocity[0].powi(2) + b.velocity[1].powi(2)).sqrt())
+            .fold(0.0, f64::max);
+        fall.max(body)
+    }
+
+    /// What is legal but likely to fail: a sound speed under ten times the
+    /// flow speed (method.md eq. 8 and §1: density then varies by more than
+    /// about 1 %), a Courant number above 1.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        let u = self.speed_scale();
+        if u > 0.0 && self.fluid.c < 10.0 * u {
+            w.push(format!(
+                "the sound speed c = {} m/s is only {:.1} times the flow speed scale {:.3} m/s (free fall through the water's height, or the fastest body); weak compressibility needs about 10 times (density then varies by about 1 %)",
+                self.fluid.c,
+                self.fluid.c / u,
+                u
+            ));
+        }
+        if self.run.cfl > 1.0 {
+            w.push(format!(
+                "cfl = {} is above 1: the time step exceeds the acoustic limit h / c and the leapfrog is expected to go unstable",
+                self.run.cfl
+            ));
+        }
+        w
+    }
+
     /// Simulated duration (s): the reported span from the origin to t_end.
     pub fn duration(&self) -> f64 {
         self.run.t_end - self.run.time_origin
@@ -252,10 +327,19 @@ impl Scene {
 
     /// The series columns that reference data may be compared with.
     pub fn series_columns(&self) -> Vec<String> {
-        let mut cols: Vec<String> = ["t", "dt", "kinetic_energy", "max_density_deviation"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect();
+        let mut cols: Vec<String> = [
+            "t",
+            "dt",
+            "kinetic_energy",
+            "max_density_deviation",
+            "potential_energy",
+            "elastic_energy",
+            "total_energy",
+            "energy_drift",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
         for i in 0..self.bodies.len() {
             let prefix = if i == 0 {
                 "body".to_string()

@@ -1,0 +1,434 @@
+//! The harness jobs through the real binary: `sweep` (one row per run,
+//! the report, the chart, the convergence table), `stability` (a verdict
+//! per case, the exit status) and `plot DIR` on their folders; and their
+//! bad input (exit status 2, the line named).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn splashdown(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_splashdown"))
+        .args(args)
+        .output()
+        .expect("start splashdown")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn dam_break() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/dam_break.rhai")
+}
+
+/// A CSV file's header and rows as text cells.
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut r = csv::Reader::from_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let header = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|rec| rec.unwrap().iter().map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+fn cell<'a>(header: &[String], row: &'a [String], name: &str) -> &'a str {
+    let i = header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name} in {header:?}"));
+    &row[i]
+}
+
+fn is_png(path: &Path) -> bool {
+    std::fs::read(path).is_ok_and(|b| b.starts_with(b"\x89PNG\r\n\x1a\n"))
+}
+
+#[test]
+fn sweep_writes_one_row_per_run_with_the_errors_each_run_reported() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("sweep");
+    // Two sound speeds at two spacings of the dam break, 0.05 s each.
+    let a = 0.05715;
+    let dxs = format!("dx={},{}", a / 8.0, a / 12.0);
+    let o = splashdown(&[
+        "sweep",
+        dam_break().to_str().unwrap(),
+        "--vary",
+        &dxs,
+        "--vary",
+        "c=25,35",
+        "--set",
+        "t_end=0.05",
+        "--threads",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = read_csv(&out.join("sweep.csv"));
+    for c in [
+        "dx",
+        "c",
+        "status",
+        "steps",
+        "wall_seconds",
+        "particles_total",
+        "particle_steps_per_second",
+        "err_dambreak_martin_moyce_1952_table2_surge_n2_2_rms",
+        "err_dambreak_martin_moyce_1952_table2_surge_n2_2_max_abs",
+    ] {
+        assert!(header.iter().any(|h| h == c), "no column {c} in {header:?}");
+    }
+    assert_eq!(rows.len(), 4, "2 sound speeds x 2 spacings");
+    for row in &rows {
+        assert_eq!(cell(&header, row, "status"), "ok");
+        // The row agrees with the run's own summary.
+        let run = out.join(cell(&header, row, "run"));
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(
+            cell(&header, row, "steps").parse::<u64>().unwrap(),
+            summary["steps"].as_u64().unwrap()
+        );
+        let p = &summary["particles"];
+        let total = p["fluid"].as_u64().unwrap() + p["wall"].as_u64().unwrap();
+        assert_eq!(
+            cell(&header, row, "particles_total")
+                .parse::<u64>()
+                .unwrap(),
+            total
+        );
+        assert_eq!(
+            summary["params"]["c"].as_f64().unwrap(),
+            cell(&header, row, "c").parse::<f64>().unwrap()
+        );
+        let rms: f64 = cell(
+            &header,
+            row,
+            "err_dambreak_martin_moyce_1952_table2_surge_n2_2_rms",
+        )
+        .parse()
+        .unwrap();
+        let reported = summary["errors"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["metric"] == "rms")
+            .unwrap()["value"]
+            .as_f64()
+            .unwrap();
+        assert!(
+            (rms - reported).abs() <= 1e-12 * reported,
+            "{rms} vs {reported}"
+        );
+        assert!(cell(&header, row, "wall_seconds").parse::<f64>().unwrap() > 0.0);
+    }
+    assert!(is_png(&out.join("error_vs_runtime.png")));
+    let md = std::fs::read_to_string(out.join("sweep.md")).unwrap();
+    assert!(md.contains("## Convergence with dx"), "{md}");
+    assert!(md.contains("| c=25 |") && md.contains("| c=35 |"), "{md}");
+
+    // `plot DIR` redraws the chart from sweep.csv.
+    std::fs::remove_file(out.join("error_vs_runtime.png")).unwrap();
+    let o = splashdown(&["plot", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(is_png(&out.join("error_vs_runtime.png")));
+}
+
+/// Still water in a small tank, with a sweep or cases added by the test.
+const STILL: &str = r#"
+let dx = param("dx", 0.02);
+let c = param("c", 20.0);
+spacing(dx);
+gravity(0.0, -9.81);
+sound_speed(c);
+tank(0.4, 0.3);
+fluid_block(0.0, 0.0, 0.4, 0.2);
+run_until(param("t_end", 0.02));
+"#;
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn sweep_declared_in_the_script_runs_every_variant_at_every_spacing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = write(
+        tmp.path(),
+        "still.rhai",
+        &format!(
+            "{STILL}sweep(#{{ dx: [0.04, 0.02], variants: [#{{ label: \"slow sound\", c: 15.0 }}, #{{ label: \"fast sound\", c: 30.0 }}] }});\n"
+        ),
+    );
+    let out = tmp.path().join("out");
+    let o = splashdown(&[
+        "sweep",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = read_csv(&out.join("sweep.csv"));
+    let got: Vec<(String, String, String)> = rows
+        .iter()
+        .map(|r| {
+            (
+                cell(&header, r, "variant").to_string(),
+                cell(&header, r, "c").to_string(),
+                cell(&header, r, "dx").to_string(),
+            )
+        })
+        .collect();
+    let want = [
+        ("slow sound", "15", "0.04"),
+        ("slow sound", "15", "0.02"),
+        ("fast sound", "30", "0.04"),
+        ("fast sound", "30", "0.02"),
+    ];
+    assert_eq!(got.len(), want.len());
+    for ((v, c, dx), (wv, wc, wdx)) in got.iter().zip(want) {
+        assert_eq!((v.as_str(), c.as_str(), dx.as_str()), (wv, wc, wdx));
+    }
+    // Halving dx quadruples the particles of the block (100 -> 400 fluid).
+    let fluid = |row: &Vec<String>| {
+        let run = out.join(cell(&header, row, "run"));
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap())
+                .unwrap();
+        s["particles"]["fluid"].as_u64().unwrap()
+    };
+    assert_eq!((fluid(&rows[0]), fluid(&rows[1])), (50, 200));
+}
+
+#[test]
+fn sweep_of_an_undeclared_parameter_names_the_sweep_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = write(
+        tmp.path(),
+        "bad.rhai",
+        &format!("{STILL}sweep(#{{ dx: [0.04], variants: [#{{ cc: 15.0 }}] }});\n"),
+    );
+    let o = splashdown(&["sweep", scene.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    let line = STILL.lines().count() + 1;
+    assert!(e.contains(&format!("bad.rhai:{line}")), "{e}");
+    assert!(e.contains("`cc`") && e.contains("did you mean `c`"), "{e}");
+}
+
+#[test]
+fn sweep_without_vary_or_declaration_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = write(tmp.path(), "plain.rhai", STILL);
+    let o = splashdown(&["sweep", scene.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--vary"), "{}", stderr(&o));
+    let o = splashdown(&["sweep", scene.to_str().unwrap(), "--vary", "dx"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("NAME=V1,V2"), "{}", stderr(&o));
+}
+
+#[test]
+fn stability_gives_each_case_its_verdict_and_fails_on_a_wrong_one() {
+    let tmp = tempfile::tempdir().unwrap();
+    // Healthy, as expected.
+    let calm = write(
+        tmp.path(),
+        "a_calm.rhai",
+        &format!("{STILL}expect(\"ok\");\n"),
+    );
+    // c = 2 m/s: the column is compressed by 0.2 g / c^2 = 49 % at rest,
+    // far beyond the 3 % asked: unstable at the start, as expected.
+    let soft = write(
+        tmp.path(),
+        "b_soft.rhai",
+        &format!(
+            "{STILL}max_density_deviation(0.03);\nexpect(\"unstable\", \"density deviation\");\n"
+        )
+        .replace("param(\"c\", 20.0)", "param(\"c\", 2.0)"),
+    );
+    // The same still water, but its script expects it to blow up: wrong.
+    let wrong = write(
+        tmp.path(),
+        "c_wrong.rhai",
+        &format!("{STILL}expect(\"unstable\");\n"),
+    );
+    let out = tmp.path().join("stab");
+    let o = splashdown(&[
+        "stability",
+        calm.to_str().unwrap(),
+        soft.to_str().unwrap(),
+        wrong.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert!(stderr(&o).contains("not: c_wrong"), "{}", stderr(&o));
+    let (header, rows) = read_csv(&out.join("stability.csv"));
+    for c in [
+        "case",
+        "status",
+        "reason",
+        "steps",
+        "wall_seconds",
+        "max_density_deviation",
+        "energy_drift",
+        "min_dt",
+        "as_expected",
+    ] {
+        assert!(header.iter().any(|h| h == c), "no column {c}");
+    }
+    let verdict = |i: usize| {
+        (
+            cell(&header, &rows[i], "case"),
+            cell(&header, &rows[i], "status"),
+            cell(&header, &rows[i], "as_expected"),
+        )
+    };
+    assert_eq!(verdict(0), ("a_calm", "ok", "true"));
+    assert_eq!(verdict(1), ("b_soft", "unstable", "true"));
+    assert!(cell(&header, &rows[1], "reason").contains("density deviation"));
+    assert_eq!(verdict(2), ("c_wrong", "ok", "false"));
+    // Still water neither gains nor loses much energy in 0.02 s.
+    let drift: f64 = cell(&header, &rows[0], "energy_drift").parse().unwrap();
+    assert!(drift.abs() < 1e-3, "energy drift {drift}");
+    let md = std::fs::read_to_string(out.join("stability.md")).unwrap();
+    assert!(md.contains("2 of 3 cases"), "{md}");
+    assert!(is_png(&out.join("energy_drift.png")));
+    std::fs::remove_file(out.join("energy_drift.png")).unwrap();
+    let o = splashdown(&["plot", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(is_png(&out.join("energy_drift.png")));
+}
+
+#[test]
+fn stability_variants_are_cases_with_their_own_verdicts_and_bounds() {
+    let tmp = tempfile::tempdir().unwrap();
+    let script = write(
+        tmp.path(),
+        "still.rhai",
+        &format!(
+            "{STILL}max_density_deviation(0.05);\n\
+             expect_final(\"kinetic_energy\", 0.0, 1.0);\n\
+             variant(#{{ name: \"stiff\", set: #{{ c: 40.0 }} }});\n\
+             variant(#{{ name: \"soft\", set: #{{ c: 3.0 }}, expect: \"unstable\", reason: \"density\" }});\n"
+        ),
+    );
+    let out = tmp.path().join("stab");
+    let o = splashdown(&[
+        "stability",
+        script.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = read_csv(&out.join("stability.csv"));
+    assert_eq!(rows.len(), 2);
+    assert_eq!(cell(&header, &rows[0], "case"), "still-stiff");
+    assert_eq!(cell(&header, &rows[1], "case"), "still-soft");
+    assert_eq!(cell(&header, &rows[1], "status"), "unstable");
+    assert!(out.join("still-stiff/series.csv").is_file());
+
+    // A bound the run cannot meet makes the case fail, with the figure.
+    let strict = write(
+        tmp.path(),
+        "strict.rhai",
+        &format!("{STILL}expect_final(\"t\", 5.0, 6.0);\n"),
+    );
+    let o = splashdown(&[
+        "stability",
+        strict.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let (header, rows) = read_csv(&out.join("stability.csv"));
+    assert_eq!(cell(&header, &rows[0], "status"), "ok");
+    assert_eq!(cell(&header, &rows[0], "as_expected"), "false");
+    assert!(
+        cell(&header, &rows[0], "bounds").contains("t = 2.0000e-2"),
+        "{:?}",
+        rows[0]
+    );
+}
+
+#[test]
+fn bad_stability_declarations_name_their_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let n = STILL.lines().count() + 1;
+    for (text, words) in [
+        ("expect(\"fine\");", vec!["\"ok\" or \"unstable\""]),
+        ("expect(\"ok\", \"why\");", vec!["only with \"unstable\""]),
+        (
+            "expect_final(\"speed\", 0.0, 1.0);",
+            vec!["no series column \"speed\""],
+        ),
+        ("variant(#{ name: \"a b\" });", vec!["letters, digits"]),
+        (
+            "variant(#{ name: \"x\", set: #{ cee: 1.0 } });",
+            vec!["`cee`", "did you mean `c`"],
+        ),
+        (
+            "variant(#{ name: \"x\", expext: \"ok\" });",
+            vec!["did you mean `expect`"],
+        ),
+        ("jitter(0.7);", vec!["[0, 0.5)"]),
+    ] {
+        let p = write(tmp.path(), "bad.rhai", &format!("{STILL}{text}\n"));
+        let o = splashdown(&["stability", p.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{text}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(e.contains(&format!("bad.rhai:{n}")), "{text}: {e}");
+        for w in words {
+            assert!(e.contains(w), "{text}: no `{w}` in {e}");
+        }
+    }
+}
+
+#[test]
+fn the_stability_suite_loads_and_has_every_case_it_documents() {
+    // `cargo test` runs in the package folder, where `stability` looks.
+    let cases = splashdown::stability::plan(&[]).unwrap_or_else(|e| panic!("{e}"));
+    let names: Vec<&str> = cases.iter().map(|c| c.name.as_str()).collect();
+    for want in [
+        "stiff_eos",
+        "too_compressible",
+        "viscous",
+        "steel_entry",
+        "light_body",
+        "hydrostatic_long",
+        "jittered",
+        "cfl_too_large",
+        "body_at_wall",
+        "entry_variants-ns",
+        "entry_variants-lans_paper",
+        "entry_variants-lans_difference",
+        "entry_variants-ns_fourtakas",
+        "entry_variants-ns_artificial_viscosity",
+    ] {
+        assert!(names.contains(&want), "no case {want} in {names:?}");
+    }
+    let by_name = |n: &str| cases.iter().find(|c| c.name == n).unwrap();
+    assert!(by_name("too_compressible").expect.unstable);
+    assert!(by_name("cfl_too_large").expect.unstable);
+    assert!(!by_name("stiff_eos").expect.unstable);
+    // Each stiff case is what its name says.
+    let stiff = &by_name("stiff_eos").scene;
+    assert!(stiff.fluid.c >= 100.0 * stiff.speed_scale() * (1.0 - 1e-12));
+    let soft = &by_name("too_compressible").scene;
+    assert!(soft.fluid.c <= 3.0 * soft.speed_scale() * (1.0 + 1e-12));
+    assert!(
+        !soft.warnings().is_empty(),
+        "a sound speed of 3x is warned of"
+    );
+    assert!(by_name("viscous").scene.fluid.mu >= 1000.0 * 1.0e-3);
+    assert_eq!(by_name("hydrostatic_long").scene.run.t_end, 5.0);
+    assert_eq!(by_name("jittered").scene.jitter.map(|j| j.0), Some(0.2));
+    let steel = &by_name("steel_entry").scene;
+    assert_eq!(steel.bodies[0].velocity[1], -20.0);
+}
