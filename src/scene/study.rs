@@ -17,7 +17,7 @@ pub struct Variant {
 pub struct Sweep {
     /// At least one; a sweep without variants has one with no label.
     pub variants: Vec<Variant>,
-    /// (parameter, values), in the order declared.
+    /// (parameter, values), in name order (a Rhai map keeps its keys sorted).
     pub axes: Vec<(String, Vec<String>)>,
     pub line: Line,
 }
