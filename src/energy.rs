@@ -29,6 +29,8 @@ use crate::physics::eos::Eos;
 pub struct Energy {
     /// Fluid and bodies (translation and rotation).
     pub kinetic: f64,
+    /// The fluid's part of `kinetic` (the series' `kinetic_energy`).
+    pub fluid_kinetic: f64,
     /// Fluid and bodies, above the datum.
     pub potential: f64,
     /// Fluid compression.
@@ -86,6 +88,7 @@ impl Accounting {
             e.potential += m * self.phi(&ps.pos[i]);
             e.elastic += m * self.eos.elastic_energy(ps.rho[i], self.rho0, self.c);
         }
+        e.fluid_kinetic = e.kinetic;
         for b in bodies {
             e.kinetic += 0.5 * b.mass * b.vel.norm_squared() + 0.5 * b.inertia * b.omega * b.omega;
             e.potential += b.mass * self.phi(&b.centre);

@@ -85,6 +85,11 @@ impl Error {
             source,
         }
     }
+
+    /// An output file that could not be written or read back (CSV, JSON).
+    pub fn file(path: &Path, e: impl fmt::Display) -> Self {
+        Error::Output(format!("{}: {e}", path.display()))
+    }
 }
 
 impl fmt::Display for Error {

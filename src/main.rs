@@ -32,7 +32,7 @@ enum Command {
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
         /// Worker threads (default: all cores). Results do not depend on it.
-        #[arg(long)]
+        #[arg(long, value_parser = threads_parser())]
         threads: Option<usize>,
         /// No progress bar and no closing report.
         #[arg(long)]
@@ -59,7 +59,7 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Worker threads of each run (default: all cores).
-        #[arg(long)]
+        #[arg(long, value_parser = threads_parser())]
         threads: Option<usize>,
     },
     /// Run a scene once per variant and resolution and report error against
@@ -78,7 +78,7 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Worker threads of each run (default: all cores).
-        #[arg(long)]
+        #[arg(long, value_parser = threads_parser())]
         threads: Option<usize>,
     },
     /// Parse and validate a scene, and print what would run.
@@ -87,6 +87,11 @@ enum Command {
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
     },
+}
+
+/// `--threads N`: at least 1 (clap refuses 0 with exit status 2).
+fn threads_parser() -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::<usize>::new().range(1..)
 }
 
 const EXIT_INPUT: u8 = 2;
@@ -131,9 +136,6 @@ fn main() -> ExitCode {
             out,
             threads,
         } => {
-            if threads == Some(0) {
-                return fail(InputError::new("stability", "--threads must be at least 1").into());
-            }
             let planned = match splashdown::stability::plan(&scenes) {
                 Ok(p) => p,
                 Err(e) => return fail(e),
@@ -195,9 +197,6 @@ fn main() -> ExitCode {
             out,
             threads,
         } => {
-            if threads == Some(0) {
-                return fail(InputError::new(&scene, "--threads must be at least 1").into());
-            }
             let planned = parse_overrides(&set)
                 .and_then(|base| Ok((base, splashdown::sweep::parse_vary(&vary)?)))
                 .map_err(|msg| Error::from(InputError::new(&scene, msg)))
@@ -238,9 +237,6 @@ fn main() -> ExitCode {
             threads,
             quiet,
         } => {
-            if threads == Some(0) {
-                return fail(InputError::new(&scene, "--threads must be at least 1").into());
-            }
             let s = match load(&scene, &set) {
                 Ok(s) => s,
                 Err(e) => return fail(e.into()),

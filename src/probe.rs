@@ -10,25 +10,17 @@ use crate::simulation::Simulation;
 pub fn sample(scene: &Scene, sim: &Simulation) -> Vec<f64> {
     let ps = &sim.particles;
     let t = scene.run.time_origin + sim.t;
-    let mut kinetic = 0.0;
-    for i in 0..ps.len() {
-        if ps.kind[i] == Kind::Fluid {
-            kinetic += 0.5 * ps.mass[i] * ps.vel[i].norm_squared();
-        }
-    }
     let (dev, _) = crate::health::max_density_deviation(ps, scene.fluid.rho0);
     let e = sim.energy();
-    let total = e.total();
-    let drift = (total - sim.energy0) / sim.energy0;
     let mut row = vec![
         t,
         sim.dt_limit,
-        kinetic,
+        e.fluid_kinetic,
         dev,
         e.potential,
         e.elastic,
-        total,
-        drift,
+        e.total(),
+        sim.drift_of(&e),
     ];
     for b in &sim.bodies {
         row.extend([

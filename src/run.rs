@@ -25,6 +25,9 @@ pub struct RunOptions {
 pub struct Outcome {
     pub summary: Summary,
     pub healthy: bool,
+    /// What `series.csv` holds: its columns and rows.
+    pub columns: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
 }
 
 /// Runs a scene to its end or until it goes unstable, writing every output
@@ -50,6 +53,8 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
             return Ok(Outcome {
                 summary,
                 healthy: false,
+                columns: series.columns,
+                rows: series.rows,
             });
         }
     };
@@ -173,7 +178,12 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
         ..blank_summary(scene)
     };
     summary.write(&dir.join("summary.json"))?;
-    Ok(Outcome { summary, healthy })
+    Ok(Outcome {
+        summary,
+        healthy,
+        columns: series.columns,
+        rows: series.rows,
+    })
 }
 
 fn blank_summary(scene: &Scene) -> Summary {

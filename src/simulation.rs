@@ -235,7 +235,12 @@ impl Simulation {
 
     /// (E - E0) / E0 of the current state.
     pub fn energy_drift(&self) -> f64 {
-        (self.energy().total() - self.energy0) / self.energy0
+        self.drift_of(&self.energy())
+    }
+
+    /// (E - E0) / E0 of an energy measured on this run.
+    pub fn drift_of(&self, e: &crate::energy::Energy) -> f64 {
+        (e.total() - self.energy0) / self.energy0
     }
 
     fn when(&self) -> String {

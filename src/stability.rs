@@ -118,9 +118,8 @@ pub fn stability(cases: &[Planned], dir: &Path, progress: bool) -> Result<Vec<Ve
             },
         )?;
         let s = &outcome.summary;
-        let (columns, rows) = series::read(&out.join("series.csv"))?;
         let values = |name: &str| -> Vec<f64> {
-            series::column(&columns, &rows, name)
+            series::column(&outcome.columns, &outcome.rows, name)
                 .map(|c| c.into_iter().map(|p| p.1).collect())
                 .unwrap_or_default()
         };
@@ -191,10 +190,6 @@ pub fn stability(cases: &[Planned], dir: &Path, progress: bool) -> Result<Vec<Ve
     Ok(verdicts)
 }
 
-fn csv_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Output(format!("{}: {e}", path.display()))
-}
-
 const COLUMNS: [&str; 14] = [
     "case",
     "expected",
@@ -214,8 +209,8 @@ const COLUMNS: [&str; 14] = [
 
 /// Writes `stability.csv`.
 pub fn write_csv(verdicts: &[Verdict], path: &Path) -> Result<(), Error> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| csv_error(path, e))?;
-    w.write_record(COLUMNS).map_err(|e| csv_error(path, e))?;
+    let mut w = csv::Writer::from_path(path).map_err(|e| Error::file(path, e))?;
+    w.write_record(COLUMNS).map_err(|e| Error::file(path, e))?;
     for v in verdicts {
         w.write_record([
             v.case.clone(),
@@ -233,7 +228,7 @@ pub fn write_csv(verdicts: &[Verdict], path: &Path) -> Result<(), Error> {
             v.bounds.join("; "),
             v.warnings.join("; "),
         ])
-        .map_err(|e| csv_error(path, e))?;
+        .map_err(|e| Error::file(path, e))?;
     }
     w.flush().map_err(|e| Error::io(path, e))
 }
@@ -241,10 +236,10 @@ pub fn write_csv(verdicts: &[Verdict], path: &Path) -> Result<(), Error> {
 /// Reads the case names of a `stability.csv` back (for `plot DIR`).
 pub fn read_cases(dir: &Path) -> Result<Vec<String>, Error> {
     let path = dir.join("stability.csv");
-    let mut r = csv::Reader::from_path(&path).map_err(|e| csv_error(&path, e))?;
+    let mut r = csv::Reader::from_path(&path).map_err(|e| Error::file(&path, e))?;
     let mut cases = Vec::new();
     for rec in r.records() {
-        let rec = rec.map_err(|e| csv_error(&path, e))?;
+        let rec = rec.map_err(|e| Error::file(&path, e))?;
         if let Some(c) = rec.get(0) {
             cases.push(c.to_string());
         }

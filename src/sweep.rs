@@ -183,8 +183,7 @@ pub fn plan(
             let mut set = base.clone();
             set.extend(variant.set.clone());
             set.extend(point.iter().cloned());
-            let scene = scene::load(path, &set).map_err(|e| {
-                let mut e = e;
+            let scene = scene::load(path, &set).map_err(|mut e| {
                 e.message = format!(
                     "{} (in the sweep's run {})",
                     e.message,
@@ -346,10 +345,6 @@ fn error_columns(rows: &[Row]) -> Vec<(String, String)> {
     cols
 }
 
-fn csv_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Output(format!("{}: {e}", path.display()))
-}
-
 /// The columns of `sweep.csv` after the varied parameters (`dx` only when
 /// it is not one of them) and before the errors.
 const RUN_COLUMNS: [&str; 7] = [
@@ -364,7 +359,7 @@ const RUN_COLUMNS: [&str; 7] = [
 
 /// Writes `sweep.csv`.
 pub fn write_csv(rows: &[Row], path: &Path) -> Result<(), Error> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| csv_error(path, e))?;
+    let mut w = csv::Writer::from_path(path).map_err(|e| Error::file(path, e))?;
     let errors = error_columns(rows);
     let params: Vec<&str> = rows
         .first()
@@ -379,7 +374,7 @@ pub fn write_csv(rows: &[Row], path: &Path) -> Result<(), Error> {
     }
     header.extend(errors.iter().map(|(c, _)| c.clone()));
     header.push("reason".into());
-    w.write_record(&header).map_err(|e| csv_error(path, e))?;
+    w.write_record(&header).map_err(|e| Error::file(path, e))?;
     for r in rows {
         let mut rec: Vec<String> = Vec::new();
         for h in &header {
@@ -404,7 +399,7 @@ pub fn write_csv(rows: &[Row], path: &Path) -> Result<(), Error> {
             };
             rec.push(cell);
         }
-        w.write_record(&rec).map_err(|e| csv_error(path, e))?;
+        w.write_record(&rec).map_err(|e| Error::file(path, e))?;
     }
     w.flush().map_err(|e| Error::io(path, e))
 }
@@ -413,17 +408,17 @@ pub fn write_csv(rows: &[Row], path: &Path) -> Result<(), Error> {
 /// first run's `summary.json` where it is still there.
 pub fn read_csv(dir: &Path) -> Result<Vec<Row>, Error> {
     let path = dir.join("sweep.csv");
-    let mut r = csv::Reader::from_path(&path).map_err(|e| csv_error(&path, e))?;
+    let mut r = csv::Reader::from_path(&path).map_err(|e| Error::file(&path, e))?;
     let header: Vec<String> = r
         .headers()
-        .map_err(|e| csv_error(&path, e))?
+        .map_err(|e| Error::file(&path, e))?
         .iter()
         .map(String::from)
         .collect();
     let fixed = |h: &str| ["run", "variant", "reason"].contains(&h) || RUN_COLUMNS.contains(&h);
     let mut rows = Vec::new();
     for rec in r.records() {
-        let rec = rec.map_err(|e| csv_error(&path, e))?;
+        let rec = rec.map_err(|e| Error::file(&path, e))?;
         let get = |name: &str| {
             header
                 .iter()

@@ -523,3 +523,22 @@ fn an_unstable_run_stops_with_a_diagnosis_and_keeps_its_outputs() {
         .unwrap_or_else(|| panic!("no snapshot of the final state in {outputs:?}"));
     assert!(out_dir.join(last).exists());
 }
+
+#[test]
+fn zero_threads_is_refused_on_every_job() {
+    let s = write_scene(&base_scene());
+    let path = s.path.to_str().unwrap();
+    for args in [
+        vec!["run", path, "--threads", "0"],
+        vec!["sweep", path, "--vary", "dx=0.02", "--threads", "0"],
+        vec!["stability", path, "--threads", "0"],
+    ] {
+        let out = splashdown(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(
+            stderr(&out).contains("--threads"),
+            "{args:?}: {}",
+            stderr(&out)
+        );
+    }
+}

@@ -19,7 +19,7 @@ impl SeriesWriter {
         let mut writer = csv::Writer::from_writer(file);
         writer
             .write_record(&columns)
-            .map_err(|e| Error::Output(format!("{}: {e}", path.display())))?;
+            .map_err(|e| Error::file(path, e))?;
         let mut s = SeriesWriter {
             path: path.to_path_buf(),
             writer,
@@ -35,7 +35,7 @@ impl SeriesWriter {
         let record: Vec<String> = row.iter().map(|x| format!("{x:e}")).collect();
         self.writer
             .write_record(&record)
-            .map_err(|e| Error::Output(format!("{}: {e}", self.path.display())))?;
+            .map_err(|e| Error::file(&self.path, e))?;
         self.rows.push(row);
         self.flush()
     }
@@ -58,17 +58,16 @@ pub fn column(columns: &[String], rows: &[Vec<f64>], name: &str) -> Option<Vec<(
 
 /// Reads a `series.csv` back: its columns and rows.
 pub fn read(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), Error> {
-    let mut reader = csv::Reader::from_path(path)
-        .map_err(|e| Error::Output(format!("{}: {e}", path.display())))?;
+    let mut reader = csv::Reader::from_path(path).map_err(|e| Error::file(path, e))?;
     let columns = reader
         .headers()
-        .map_err(|e| Error::Output(format!("{}: {e}", path.display())))?
+        .map_err(|e| Error::file(path, e))?
         .iter()
         .map(String::from)
         .collect();
     let mut rows = Vec::new();
     for r in reader.records() {
-        let r = r.map_err(|e| Error::Output(format!("{}: {e}", path.display())))?;
+        let r = r.map_err(|e| Error::file(path, e))?;
         rows.push(r.iter().map(|x| x.parse().unwrap_or(f64::NAN)).collect());
     }
     Ok((columns, rows))

@@ -81,8 +81,7 @@ pub struct Summary {
 
 impl Summary {
     pub fn write(&self, path: &Path) -> Result<(), Error> {
-        let text = serde_json::to_string_pretty(self)
-            .map_err(|e| Error::Output(format!("{}: {e}", path.display())))?;
+        let text = serde_json::to_string_pretty(self).map_err(|e| Error::file(path, e))?;
         std::fs::write(path, text + "\n").map_err(|e| Error::io(path, e))
     }
 }
