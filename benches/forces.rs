@@ -3,8 +3,8 @@
 //! Each call evaluates every rate of one step: `Pipeline::continuity`
 //! (the density-rate sweep) then `Pipeline::momentum` (the equation of state
 //! and the sweep summing pressure, viscosity with mu = 1e-3 Pa s, and
-//! gravity), i.e. the force loop of `Simulation::step` without the grid
-//! rebuild and the integrator. Throughput is reported as particle-steps per
+//! gravity), i.e. the force loop of `Simulation::step` without the
+//! neighbour rebuild and the integrator. Throughput is reported as particle-steps per
 //! second (one element = one particle taken through both passes by one
 //! call). Two groups:
 //!
@@ -15,8 +15,9 @@
 //! The particles are those of a scene: a square block of still water in
 //! hydrostatic balance in a tank with three layers of wall particles, built
 //! through the scene language, with fluid positions jittered by up to 5 % of
-//! dx, then sorted by cell once before timing (the grid stays valid: the
-//! evaluation moves no particle). The particle count and the mean number of
+//! dx, then sorted by cell once before timing, with the neighbour list a
+//! run builds (support plus the default skin; the evaluation moves no
+//! particle). The particle count and the mean number of
 //! neighbours per particle are printed to stderr once per size and kernel.
 //! The scene is built in `benches/common`, shared with `benches/neighbours.rs`.
 //!
@@ -37,17 +38,17 @@ fn forces_with(c: &mut Criterion, kernel: &str) {
         .sample_size(10)
         .measurement_time(Duration::from_secs(3));
     for &target in &SIZES {
-        let (mut ps, grid, mut pipeline) = setup(target, kernel);
+        let (mut ps, list, mut pipeline) = setup(target, kernel);
         assert!(
             pipeline.viscous(),
             "the benchmark scene must run the viscous term"
         );
-        report(&format!("forces_{kernel}"), &ps, &grid);
+        report(&format!("forces_{kernel}"), &ps, &list, pipeline.support());
         group.throughput(Throughput::Elements(ps.len() as u64));
         group.bench_function(BenchmarkId::from_parameter(ps.len()), |b| {
             b.iter(|| {
-                pipeline.continuity(&mut ps, black_box(&grid));
-                pipeline.momentum(&mut ps, black_box(&grid));
+                pipeline.continuity(&mut ps, black_box(&list));
+                pipeline.momentum(&mut ps, black_box(&list));
                 black_box(&ps.acc);
                 black_box(&ps.drho);
             })

@@ -1,33 +1,32 @@
 //! Benchmarks of the neighbour search, at about 10k, 40k and 160k particles.
 //!
-//! Two cases per size, each reported as particle-steps per second (one
-//! element = one particle processed by one call):
+//! Cases per size, each reported as particles per second (one element = one
+//! particle processed by one call):
 //!
 //! - `grid_build_permute`: `Grid::build` on the positions plus
-//!   `Particles::permute` with the order it returns, i.e. the neighbour
-//!   rebuild a step starts with. The particles were sorted once before
-//!   timing, as they are after the previous step's rebuild; since they do not
-//!   move between calls, this is the steady state of a run in which few
-//!   particles change cell per step.
-//! - `neighbour_sweep`: one parallel gather over all particles that walks the
-//!   three candidate ranges of `Grid::candidates` and counts the pairs
-//!   closer than the kernel support, the loop skeleton of every pass without
-//!   any pair physics.
+//!   `Particles::permute` with the order it returns. The particles were
+//!   sorted once before timing, as they are after the previous rebuild.
+//! - `list_build`: `Neighbours::on_sorted`, the Verlet list (support plus a
+//!   run's default skin) of every particle from the grid's candidates. A
+//!   rebuild is `grid_build_permute` plus `list_build`; a run does one every
+//!   few steps (`summary.json` reports how many).
+//! - `cell_sweep`: one parallel gather over the three candidate ranges of
+//!   `Grid::candidates`, testing every distance and counting the pairs
+//!   within the kernel support: the loop skeleton of a pass that searches
+//!   the cells itself (as the passes did before the list).
+//! - `list_sweep`: the same count through the list (`Neighbours::for_each`),
+//!   the loop skeleton of every pass now, without pair physics.
 //!
-//! The particles are those of a scene: a square block of still water in
-//! hydrostatic balance in a tank with three layers of wall particles, built
-//! through the scene language with the project's default Gaussian kernel at
-//! h/dx = 1.2 (support 3h), with fluid positions jittered by up to 5 % of
-//! dx. The particle count and the mean number of neighbours per particle are
-//! printed to stderr once per size.
-//!
-//! Run with `cargo bench --bench neighbours` (add `-- --quick` for a short run).
+//! The scene is the still-water block of `benches/common` (Gaussian kernel,
+//! h/dx = 1.2, support 3h). Run with `cargo bench --bench neighbours`
+//! (add `-- --quick` for a short run).
 
 mod common;
 
 use common::{count_pairs, report, setup, SIZES};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use splashdown::neighbours::Grid;
+use rayon::prelude::*;
+use splashdown::neighbours::{Grid, Neighbours};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -35,38 +34,46 @@ fn neighbours(c: &mut Criterion) {
     let cases: Vec<_> = SIZES
         .iter()
         .map(|&target| {
-            let (ps, grid, _) = setup(target, "gaussian");
-            report("neighbours", &ps, &grid);
-            (ps, grid)
+            let (ps, list, pl) = setup(target, "gaussian");
+            report("neighbours", &ps, &list, pl.support());
+            (ps, list, pl.support())
         })
         .collect();
-
-    let mut group = c.benchmark_group("grid_build_permute");
+    let mut group = c.benchmark_group("neighbours");
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(3));
-    for (ps, grid) in &cases {
-        let radius = grid.radius();
-        let mut ps = ps.clone();
-        group.throughput(Throughput::Elements(ps.len() as u64));
-        group.bench_function(BenchmarkId::from_parameter(ps.len()), |b| {
+    for (ps, list, support) in &cases {
+        let n = ps.len();
+        let radius = list.radius();
+        group.throughput(Throughput::Elements(n as u64));
+        let mut sorted = ps.clone();
+        group.bench_function(BenchmarkId::new("grid_build_permute", n), |b| {
             b.iter(|| {
-                let (grid, order) = Grid::build(black_box(&ps.pos), radius);
-                ps.permute(&order);
+                let (grid, order) = Grid::build(black_box(&sorted.pos), radius);
+                sorted.permute(&order);
                 grid
             })
         });
-    }
-    group.finish();
-
-    let mut group = c.benchmark_group("neighbour_sweep");
-    group
-        .sample_size(10)
-        .measurement_time(Duration::from_secs(3));
-    for (ps, grid) in &cases {
-        group.throughput(Throughput::Elements(ps.len() as u64));
-        group.bench_function(BenchmarkId::from_parameter(ps.len()), |b| {
-            b.iter(|| count_pairs(black_box(ps), black_box(grid)))
+        group.bench_function(BenchmarkId::new("list_build", n), |b| {
+            b.iter(|| Neighbours::on_sorted(list.grid.clone(), black_box(&ps.pos)))
+        });
+        group.bench_function(BenchmarkId::new("cell_sweep", n), |b| {
+            b.iter(|| count_pairs(black_box(ps), &list.grid, *support))
+        });
+        let support2 = support * support;
+        group.bench_function(BenchmarkId::new("list_sweep", n), |b| {
+            b.iter(|| {
+                (0..n)
+                    .into_par_iter()
+                    .with_min_len(256)
+                    .map(|a| {
+                        let mut count = 0usize;
+                        list.for_each(a, &ps.pos, |_, _, r2| count += (r2 < support2) as usize);
+                        count
+                    })
+                    .sum::<usize>()
+            })
         });
     }
     group.finish();

@@ -1,19 +1,24 @@
-//! What each pass of the pipeline costs, and what each optional term adds
-//! to its pass, at about 40k particles with the seed's Gaussian kernel
-//! (h/dx = 1.2, cut at 3h; about 38 neighbours per particle).
+//! What each pass of a step costs, and what each optional term adds to its
+//! pass, at about 10k, 40k and 160k particles with the seed's Gaussian
+//! kernel (h/dx = 1.2, cut at 3h; about 38 neighbours per particle).
 //!
-//! Group `passes_40k`, one benchmark per pass and model:
+//! Group `passes`, one benchmark per pass and model, per size:
 //! - `continuity_ns`: eq. 6 alone;
 //! - `continuity_delta_sph`: eq. 6 with Fourtakas et al.'s density diffusion;
-//! - `filter_lans`: the filter pass of eq. 15 (ubar of every particle);
+//! - `eos`: the equation of state (eq. 8) alone;
+//! - `filter_lans`: the LANS filter pass of eq. 15 (ubar of every particle);
 //! - `momentum_ns`: the equation of state and eq. 7;
-//! - `momentum_lans_paper`, `momentum_lans_difference`: eq. 7 plus eq. 17;
-//! - `momentum_artificial_viscosity`: eq. 7 plus Monaghan's term.
+//! - `momentum_lans_paper`, `momentum_lans_difference`: eq. 7 plus the LANS
+//!   term of eq. 17 (its cost is these less `momentum_ns`);
+//! - `momentum_artificial_viscosity`: eq. 7 plus Monaghan's term;
+//! - `integrate`: the leapfrog's kicks, drifts and density update of one
+//!   step (`integrator`), no neighbour sweep;
+//! - `body_reduction`: the force and torque sums of eqs. 19 and 20 over a
+//!   floating cylinder's particles (the scene with `body = true`).
 //!
 //! A LANS step runs `filter_lans` and a LANS momentum pass where an NS step
-//! runs `momentum_ns`: the ratio of the sums is what LANS costs per step.
-//! Throughput is in particles per second (one element = one particle
-//! through the pass). The scene is the still-water block of
+//! runs `momentum_ns`. Throughput is in particles per second (one element =
+//! one particle through the pass). The scene is the still-water block of
 //! `benches/common`, with velocities at rest: the passes have no
 //! data-dependent branch, so their cost does not depend on the values.
 //!
@@ -21,57 +26,73 @@
 
 mod common;
 
-use common::{report, setup_with};
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use common::{report, setup_with, SIZES};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use splashdown::{body, integrator};
 use std::hint::black_box;
 use std::time::Duration;
 
-const TARGET: usize = 40_000;
-
 fn passes(c: &mut Criterion) {
-    let mut group = c.benchmark_group("passes_40k");
+    let mut group = c.benchmark_group("passes");
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(3));
-
-    let (mut ps, grid, mut pl) = setup_with(TARGET, "gaussian", &[]);
-    report("passes_40k", &ps, &grid);
-    group.throughput(Throughput::Elements(ps.len() as u64));
-    group.bench_function("continuity_ns", |b| {
-        b.iter(|| pl.continuity(&mut ps, black_box(&grid)))
-    });
-    let (mut ps, grid, mut pl) =
-        setup_with(TARGET, "gaussian", &[("density_diffusion", "fourtakas")]);
-    group.bench_function("continuity_delta_sph", |b| {
-        b.iter(|| pl.continuity(&mut ps, black_box(&grid)))
-    });
-
-    let (ps, grid, mut pl) = setup_with(TARGET, "gaussian", &[("model", "lans")]);
-    group.bench_function("filter_lans", |b| {
-        b.iter(|| {
-            pl.filter(&ps, black_box(&grid));
-            black_box(&pl.ubar);
-        })
-    });
-
-    let momentum_cases: [(&str, &[(&str, &str)]); 4] = [
-        ("momentum_ns", &[]),
-        ("momentum_lans_paper", &[("model", "lans")]),
-        (
-            "momentum_lans_difference",
-            &[("model", "lans"), ("lans_form", "difference")],
-        ),
-        ("momentum_artificial_viscosity", &[("alpha", "0.01")]),
-    ];
-    for (name, set) in momentum_cases {
-        let (mut ps, grid, mut pl) = setup_with(TARGET, "gaussian", set);
-        // LANS reads ubar from a filter pass on the same state.
-        pl.filter(&ps, &grid);
-        group.bench_function(name, |b| {
+    for target in SIZES {
+        let (mut ps, list, mut pl) = setup_with(target, "gaussian", &[]);
+        report("passes", &ps, &list, pl.support());
+        let n = ps.len();
+        group.throughput(Throughput::Elements(n as u64));
+        let id = |name: &str| BenchmarkId::new(name, n);
+        group.bench_function(id("continuity_ns"), |b| {
+            b.iter(|| pl.continuity(&mut ps, black_box(&list)))
+        });
+        group.bench_function(id("eos"), |b| b.iter(|| pl.eos_pass(black_box(&mut ps))));
+        group.bench_function(id("integrate"), |b| {
             b.iter(|| {
-                pl.momentum(&mut ps, black_box(&grid));
-                black_box(&ps.acc);
+                let dt = 1e-9;
+                integrator::first_kick(&mut ps, dt);
+                integrator::drift(&mut ps, 0.5 * dt);
+                integrator::advance_density(&mut ps, dt);
+                integrator::drift(&mut ps, 0.5 * dt);
+                integrator::second_kick(&mut ps, dt);
             })
+        });
+        let (mut ps, list, mut pl) =
+            setup_with(target, "gaussian", &[("density_diffusion", "fourtakas")]);
+        group.bench_function(id("continuity_delta_sph"), |b| {
+            b.iter(|| pl.continuity(&mut ps, black_box(&list)))
+        });
+        let (ps, list, mut pl) = setup_with(target, "gaussian", &[("model", "lans")]);
+        group.bench_function(id("filter_lans"), |b| {
+            b.iter(|| {
+                pl.filter(&ps, black_box(&list));
+                black_box(&pl.ubar);
+            })
+        });
+        let momentum_cases: [(&str, &[(&str, &str)]); 4] = [
+            ("momentum_ns", &[]),
+            ("momentum_lans_paper", &[("model", "lans")]),
+            (
+                "momentum_lans_difference",
+                &[("model", "lans"), ("lans_form", "difference")],
+            ),
+            ("momentum_artificial_viscosity", &[("alpha", "0.01")]),
+        ];
+        for (name, set) in momentum_cases {
+            let (mut ps, list, mut pl) = setup_with(target, "gaussian", set);
+            // LANS reads ubar from a filter pass on the same state.
+            pl.filter(&ps, &list);
+            group.bench_function(id(name), |b| {
+                b.iter(|| {
+                    pl.momentum(&mut ps, black_box(&list));
+                    black_box(&ps.acc);
+                })
+            });
+        }
+        let scene = common::scene(target, "gaussian", &[("body", "true")]);
+        let mut sim = splashdown::simulation::Simulation::new(&scene).expect("body scene");
+        group.bench_function(id("body_reduction"), |b| {
+            b.iter(|| body::reduce_forces(black_box(&sim.particles), &mut sim.bodies))
         });
     }
     group.finish();

@@ -23,31 +23,136 @@ impl std::fmt::Display for Unstable {
     }
 }
 
-/// The first particle (lowest index) whose state is not finite.
-pub fn first_non_finite(ps: &Particles) -> Option<usize> {
-    (0..ps.len())
+/// What one pass over the particles finds after a step (`scan`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scan {
+    /// The first particle (lowest index) whose state is not finite.
+    pub non_finite: Option<usize>,
+    /// max |rho/rho0 - 1| over fluid particles, and where (lowest index
+    /// among equal maxima).
+    pub density_deviation: f64,
+    pub deviation_at: Option<usize>,
+    /// Largest speed over moving particles, largest acceleration over fluid
+    /// particles (a body particle's acceleration is its share of the force
+    /// on the body, not its own motion).
+    pub u_max: f64,
+    pub a_max: f64,
+}
+
+impl Scan {
+    fn empty() -> Self {
+        Scan {
+            non_finite: None,
+            density_deviation: 0.0,
+            deviation_at: None,
+            u_max: 0.0,
+            a_max: 0.0,
+        }
+    }
+
+    /// The scan of two runs of particles, `self` before `other`: every
+    /// choice is by value, then by lowest index, so the result does not
+    /// depend on how the particles were split among threads.
+    fn join(self, other: Scan) -> Scan {
+        let non_finite = match (self.non_finite, other.non_finite) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+        let take_other = match (self.deviation_at, other.deviation_at) {
+            (None, _) => true,
+            (_, None) => false,
+            (Some(a), Some(b)) => {
+                other.density_deviation > self.density_deviation
+                    || (other.density_deviation == self.density_deviation && b < a)
+            }
+        };
+        let (density_deviation, deviation_at) = if take_other {
+            (other.density_deviation, other.deviation_at)
+        } else {
+            (self.density_deviation, self.deviation_at)
+        };
+        Scan {
+            non_finite,
+            density_deviation,
+            deviation_at,
+            u_max: self.u_max.max(other.u_max),
+            a_max: self.a_max.max(other.a_max),
+        }
+    }
+}
+
+/// Particles per task of the health passes.
+const CHUNK: usize = 2048;
+
+/// One parallel pass for the checks after a step: the first non-finite
+/// particle, the largest density deviation, the largest speed and
+/// acceleration (three passes fused in one).
+pub fn scan(ps: &Particles, rho0: f64) -> Scan {
+    let n = ps.len();
+    (0..n.div_ceil(CHUNK))
         .into_par_iter()
-        .with_min_len(1024)
-        .find_first(|&i| {
-            !(ps.pos[i].iter().all(|x| x.is_finite())
-                && ps.vel[i].iter().all(|x| x.is_finite())
-                && ps.acc[i].iter().all(|x| x.is_finite())
-                && ps.rho[i].is_finite()
-                && ps.drho[i].is_finite()
-                && ps.rho[i] > 0.0)
-        })
+        .map(|c| scan_run(ps, rho0, c * CHUNK..((c + 1) * CHUNK).min(n)))
+        .reduce(Scan::empty, Scan::join)
+}
+
+/// `scan` of particles `run`, in index order.
+fn scan_run(ps: &Particles, rho0: f64, run: std::ops::Range<usize>) -> Scan {
+    let mut non_finite = usize::MAX;
+    let (mut dev_max, mut dev_at) = (-1.0, usize::MAX);
+    let (mut u2_max, mut a2_max) = (0.0f64, 0.0f64);
+    for i in run {
+        let (x, u, a, rho) = (ps.pos[i], ps.vel[i], ps.acc[i], ps.rho[i]);
+        // v * 0 is 0 for finite v and NaN for an infinity or a NaN.
+        let zero =
+            (x.x + x.y) * 0.0 + (u.x + u.y) * 0.0 + (a.x + a.y) * 0.0 + (rho + ps.drho[i]) * 0.0;
+        if !(zero == 0.0 && rho > 0.0) && non_finite == usize::MAX {
+            non_finite = i;
+        }
+        let kind = ps.kind[i];
+        let fluid = kind == Kind::Fluid;
+        let dev = (rho / rho0 - 1.0).abs();
+        if fluid && dev > dev_max {
+            (dev_max, dev_at) = (dev, i);
+        }
+        let a2 = if fluid { a.norm_squared() } else { 0.0 };
+        let u2 = if kind != Kind::Wall {
+            u.norm_squared()
+        } else {
+            0.0
+        };
+        a2_max = a2_max.max(a2);
+        u2_max = u2_max.max(u2);
+    }
+    let some = |i: usize| (i != usize::MAX).then_some(i);
+    Scan {
+        non_finite: some(non_finite),
+        density_deviation: dev_max.max(0.0),
+        deviation_at: some(dev_at),
+        u_max: u2_max.sqrt(),
+        a_max: a2_max.sqrt(),
+    }
 }
 
 /// The first moving particle outside the box [x0, y0, x1, y1].
 pub fn first_escaped(ps: &Particles, domain: &[f64; 4]) -> Option<usize> {
-    (0..ps.len())
+    let n = ps.len();
+    (0..n.div_ceil(CHUNK))
         .into_par_iter()
-        .with_min_len(1024)
-        .find_first(|&i| {
-            let x = ps.pos[i];
-            ps.kind[i] != Kind::Wall
-                && !(x.x >= domain[0] && x.x <= domain[2] && x.y >= domain[1] && x.y <= domain[3])
+        .map(|c| {
+            let run = c * CHUNK..((c + 1) * CHUNK).min(n);
+            let mut first = usize::MAX;
+            for i in run.rev() {
+                let x = ps.pos[i];
+                let inside =
+                    x.x >= domain[0] && x.x <= domain[2] && x.y >= domain[1] && x.y <= domain[3];
+                if !inside && ps.kind[i] != Kind::Wall {
+                    first = i;
+                }
+            }
+            first
         })
+        .min()
+        .filter(|&i| i != usize::MAX)
 }
 
 /// How far (m) `x` is beyond the tank faces [x0, y0, x1] (left wall,

@@ -158,26 +158,3 @@ impl StepLimits {
         }
     }
 }
-
-/// Largest speed over moving particles and largest acceleration over fluid
-/// particles (a body particle's acceleration is its share of the force on
-/// the body, not its own motion).
-pub fn extremes(ps: &Particles) -> (f64, f64) {
-    let (u2, a2) = ps
-        .vel
-        .par_iter()
-        .zip(ps.acc.par_iter())
-        .zip(ps.kind.par_iter())
-        .with_min_len(CHUNK)
-        .filter(|(_, k)| **k != Kind::Wall)
-        .map(|((u, a), k)| {
-            let a2 = if *k == Kind::Fluid {
-                a.norm_squared()
-            } else {
-                0.0
-            };
-            (u.norm_squared(), a2)
-        })
-        .reduce(|| (0.0, 0.0), |x, y| (x.0.max(y.0), x.1.max(y.1)));
-    (u2.sqrt(), a2.sqrt())
-}

@@ -31,6 +31,46 @@ pub trait Kernel: Copy + Send + Sync {
     }
 }
 
+/// e^x, inlined and branch-free, for the Gaussian in the hot loops (a call
+/// to the C library's exp cost a quarter of a step). Accurate to about one
+/// unit in the last place for x in [-700, 700]; below -700 it returns
+/// e^-700 (the kernel multiplies it by zero there).
+///
+/// x = k ln 2 + r with k the nearest integer to x / ln 2 and |r| <= ln2 / 2
+/// (ln 2 split in two parts so that r is exact to round-off), e^r by its
+/// Taylor series to r^13 (truncation below 1e-17 relative), and 2^k built
+/// in the exponent bits. The rounding of x / ln 2 adds 1.5 * 2^52, which
+/// leaves k in the low bits of the sum: no conversion to an integer type.
+#[inline(always)]
+pub fn exp(x: f64) -> f64 {
+    const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52
+    const LN2_HI: f64 = 6.931_471_803_691_238e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    let x = x.clamp(-700.0, 700.0);
+    let t = x * std::f64::consts::LOG2_E + SHIFT;
+    let k = t - SHIFT;
+    let r = (x - k * LN2_HI) - k * LN2_LO;
+    // Horner, highest power first: 1/13!, ..., 1/1!, 1.
+    let mut p = 1.0 / 6_227_020_800.0;
+    p = p * r + 1.0 / 479_001_600.0;
+    p = p * r + 1.0 / 39_916_800.0;
+    p = p * r + 1.0 / 3_628_800.0;
+    p = p * r + 1.0 / 362_880.0;
+    p = p * r + 1.0 / 40_320.0;
+    p = p * r + 1.0 / 5_040.0;
+    p = p * r + 1.0 / 720.0;
+    p = p * r + 1.0 / 120.0;
+    p = p * r + 1.0 / 24.0;
+    p = p * r + 1.0 / 6.0;
+    p = p * r + 0.5;
+    p = p * r + 1.0;
+    p = p * r + 1.0;
+    // The low bits of t hold k (two's complement offset by SHIFT's bits).
+    let k_bits = t.to_bits().wrapping_sub(SHIFT.to_bits());
+    let scale = f64::from_bits(k_bits.wrapping_add(1023) << 52);
+    p * scale
+}
+
 /// The seed's Gaussian kernel (method.md eq. 14), cut at 3h:
 /// W = exp(-(r/h)^2) / (sqrt(pi) h)^2. Its integral over the cut disk is
 /// 1 - e^-9 (the tail beyond 3h is dropped, as every code does).
@@ -76,12 +116,12 @@ impl Kernel for Gaussian {
     #[inline(always)]
     fn grad_factor_sq(&self, r2: f64) -> f64 {
         let inside = (r2 < Self::CUTOFF * Self::CUTOFF * self.h * self.h) as i32 as f64;
-        inside * (-2.0 * self.inv_h2) * self.norm * (-r2 * self.inv_h2).exp()
+        inside * (-2.0 * self.inv_h2) * self.norm * exp(-r2 * self.inv_h2)
     }
     #[inline(always)]
     fn w_sq(&self, r2: f64) -> f64 {
         let inside = (r2 < Self::CUTOFF * Self::CUTOFF * self.h * self.h) as i32 as f64;
-        inside * self.norm * (-r2 * self.inv_h2).exp()
+        inside * self.norm * exp(-r2 * self.inv_h2)
     }
     fn support(&self) -> f64 {
         Self::CUTOFF * self.h

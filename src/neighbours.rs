@@ -85,6 +85,11 @@ impl Grid {
         self.radius
     }
 
+    /// Bytes held by the grid.
+    pub fn bytes(&self) -> usize {
+        4 * (self.cell_start.capacity() + self.cell_of.capacity())
+    }
+
     /// Number of cells in x and y.
     pub fn shape(&self) -> (usize, usize) {
         (self.ncx, self.ncy)
@@ -161,5 +166,171 @@ impl Grid {
             self.cell_start[base + x0] as usize..self.cell_start[base + x1 + 1] as usize
         };
         [row(-1), row(0), row(1)]
+    }
+}
+
+/// Particles per rayon task when building the list.
+const LIST_CHUNK: usize = 512;
+
+/// A Verlet neighbour list: for every particle a, the particles that were
+/// within `radius` (the kernel support plus a skin) of it when the list was
+/// built, in the cell grid's fixed order, itself included.
+///
+/// The list stays valid, holding every pair now closer than the kernel
+/// support, as long as no particle has moved more than half the skin since
+/// the build: two particles then close in by at most the skin. The caller
+/// keeps that count (`Simulation::step`) and rebuilds in time. Pairs in the
+/// skin are summed too: every pair term carries the kernel or its gradient,
+/// which vanish beyond the support, so the passes need no distance test.
+/// Storage is compressed rows: the neighbours of a are
+/// `index[start[a]..start[a + 1]]`.
+#[derive(Clone, Debug, Default)]
+pub struct Neighbours {
+    /// The cell grid of the build (cells of size `radius`), for point queries.
+    pub grid: Grid,
+    start: Vec<u32>,
+    index: Vec<u32>,
+    /// Support plus skin (m).
+    radius: f64,
+}
+
+impl Neighbours {
+    /// Sorts `ps` by cell (see `Grid::build`) and lists the neighbours of
+    /// every particle within `radius`. Returns the list and the sorting
+    /// order (new index `i` holds old particle `order[i]`), which the caller
+    /// applies to any other per-particle array it keeps.
+    pub fn build(ps: &mut crate::particles::Particles, radius: f64) -> (Neighbours, Vec<u32>) {
+        let (grid, order) = Grid::build(&ps.pos, radius);
+        ps.permute(&order);
+        (Neighbours::on_sorted(grid, &ps.pos), order)
+    }
+
+    /// The list on positions already sorted by `grid`'s order.
+    pub fn on_sorted(grid: Grid, pos: &[Vector]) -> Neighbours {
+        use rayon::prelude::*;
+        let radius = grid.radius();
+        let radius2 = radius * radius;
+        let n = pos.len();
+        // Each task lists a run of particles; the runs are joined in order,
+        // so the list does not depend on the thread count.
+        let parts: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(LIST_CHUNK))
+            .into_par_iter()
+            .map(|chunk| {
+                let run = chunk * LIST_CHUNK..((chunk + 1) * LIST_CHUNK).min(n);
+                let mut counts = Vec::with_capacity(run.len());
+                let mut index = Vec::with_capacity(run.len() * 48);
+                for a in run {
+                    let before = index.len();
+                    grid.for_each_neighbour(a, pos, radius2, |b, _, _| index.push(b as u32));
+                    counts.push((index.len() - before) as u32);
+                }
+                (counts, index)
+            })
+            .collect();
+        let total: usize = parts.iter().map(|p| p.1.len()).sum();
+        assert!(
+            total < u32::MAX as usize,
+            "neighbour list too long for 32-bit offsets"
+        );
+        let mut start = Vec::with_capacity(n + 1);
+        let mut index = Vec::with_capacity(total);
+        start.push(0u32);
+        for (counts, part) in parts {
+            for c in counts {
+                let last = *start.last().unwrap_or(&0);
+                start.push(last + c);
+            }
+            index.extend_from_slice(&part);
+        }
+        Neighbours {
+            grid,
+            start,
+            index,
+            radius,
+        }
+    }
+
+    /// The radius of the list: kernel support plus skin (m).
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// Number of particles listed.
+    pub fn len(&self) -> usize {
+        self.start.len().saturating_sub(1)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Total number of (ordered) pairs held, self pairs included.
+    pub fn pairs(&self) -> usize {
+        self.index.len()
+    }
+
+    /// Bytes held by the list and its grid.
+    pub fn bytes(&self) -> usize {
+        4 * (self.start.capacity() + self.index.capacity()) + self.grid.bytes()
+    }
+
+    /// The neighbours of particle a (indices into the sorted arrays).
+    #[inline(always)]
+    pub fn of(&self, a: usize) -> &[u32] {
+        &self.index[self.start[a] as usize..self.start[a + 1] as usize]
+    }
+
+    /// Calls `f(b, r_ab, r2)` for every listed neighbour b of a (a itself
+    /// included, at r = 0), with r_ab = x_a - x_b at the positions `pos`,
+    /// in the list's fixed order. There is no distance test: pairs in the
+    /// skin are visited too (see the type's documentation).
+    #[inline(always)]
+    pub fn for_each(&self, a: usize, pos: &[Vector], mut f: impl FnMut(usize, Vector, f64)) {
+        let xa = pos[a];
+        for &b in self.of(a) {
+            let b = b as usize;
+            let r_ab = xa - pos[b];
+            f(b, r_ab, r_ab.norm_squared());
+        }
+    }
+
+    /// As `for_each`, with `g(r2)` (a kernel value or gradient factor)
+    /// computed for four neighbours at a time before `f(b, r_ab, r2, g)`
+    /// sees them, so that the kernel's arithmetic runs on independent
+    /// values (in vector registers where the compiler can). `f` sees the
+    /// neighbours in the list's order, as with `for_each`: the result is
+    /// the same to the last bit.
+    #[inline(always)]
+    pub fn for_each_with(
+        &self,
+        a: usize,
+        pos: &[Vector],
+        g: impl Fn(f64) -> f64,
+        mut f: impl FnMut(usize, Vector, f64, f64),
+    ) {
+        const LANES: usize = 4;
+        let xa = pos[a];
+        let (chunks, rest) = self.of(a).as_chunks::<LANES>();
+        for c in chunks {
+            let mut r = [Vector::zeros(); LANES];
+            let mut r2 = [0.0; LANES];
+            let mut gv = [0.0; LANES];
+            for j in 0..LANES {
+                r[j] = xa - pos[c[j] as usize];
+                r2[j] = r[j].norm_squared();
+            }
+            for j in 0..LANES {
+                gv[j] = g(r2[j]);
+            }
+            for j in 0..LANES {
+                f(c[j] as usize, r[j], r2[j], gv[j]);
+            }
+        }
+        for &b in rest {
+            let b = b as usize;
+            let r_ab = xa - pos[b];
+            let r2 = r_ab.norm_squared();
+            f(b, r_ab, r2, g(r2));
+        }
     }
 }

@@ -25,7 +25,7 @@
 use crate::dim::Vector;
 use crate::kernel::{CubicSpline, Gaussian, Kernel, KernelKind, WendlandC2};
 use crate::model::{Advect, DiffusionScheme, LansForm, Model};
-use crate::neighbours::Grid;
+use crate::neighbours::Neighbours;
 use crate::particles::{Kind, Particles};
 use crate::physics::{continuity, diffusion, eos::Eos, lans, momentum};
 use crate::scene::Scene;
@@ -162,24 +162,24 @@ impl Pipeline {
 
     /// The continuity pass (eq. 6, and density diffusion if the model has
     /// it): d rho/dt of every particle, with the velocities `ps.vel_half`.
-    /// `grid` must hold the particles' neighbours.
-    pub fn continuity(&mut self, ps: &mut Particles, grid: &Grid) {
+    /// `nb` must hold the particles' neighbours.
+    pub fn continuity(&mut self, ps: &mut Particles, nb: &Neighbours) {
         let diffusion = self.model.density_diffusion.is_some();
         if diffusion {
             self.refresh_volume(ps);
         }
         with_kernel!(self, k => {
             if diffusion {
-                continuity::<_, true>(&k, self, ps, grid)
+                continuity::<_, true>(&k, self, ps, nb)
             } else {
-                continuity::<_, false>(&k, self, ps, grid)
+                continuity::<_, false>(&k, self, ps, nb)
             }
         })
     }
 
     /// The filter pass, if the model has one (LANS or XSPH): ubar (eq. 15)
     /// and the drift correction from the velocities `ps.vel_half`.
-    pub fn filter(&mut self, ps: &Particles, grid: &Grid) {
+    pub fn filter(&mut self, ps: &Particles, nb: &Neighbours) {
         if !self.model.filter_pass() {
             return;
         }
@@ -190,9 +190,9 @@ impl Pipeline {
         corr.resize(ps.len(), Vector::zeros());
         with_kernel!(self, k => {
             if self.model.xsph.is_some() {
-                filter::<_, true>(&k, self, ps, grid, &mut ubar, &mut corr)
+                filter::<_, true>(&k, self, ps, nb, &mut ubar, &mut corr)
             } else {
-                filter::<_, false>(&k, self, ps, grid, &mut ubar, &mut corr)
+                filter::<_, false>(&k, self, ps, nb, &mut ubar, &mut corr)
             }
         });
         self.ubar = ubar;
@@ -204,20 +204,20 @@ impl Pipeline {
     /// every fluid and body particle at the current densities, with the
     /// velocities `ps.vel_half` in the velocity terms. With LANS, the
     /// filter pass must have run on the same state.
-    pub fn momentum(&mut self, ps: &mut Particles, grid: &Grid) {
+    pub fn momentum(&mut self, ps: &mut Particles, nb: &Neighbours) {
         self.eos_pass(ps);
         let visc = self.viscous();
         let lans = self.model.lans.is_some();
         let av = self.model.artificial_viscosity.is_some();
         with_kernel!(self, k => match (visc, lans, av) {
-            (false, false, false) => momentum::<_, false, false, false>(&k, self, ps, grid),
-            (true, false, false) => momentum::<_, true, false, false>(&k, self, ps, grid),
-            (false, true, false) => momentum::<_, false, true, false>(&k, self, ps, grid),
-            (true, true, false) => momentum::<_, true, true, false>(&k, self, ps, grid),
-            (false, false, true) => momentum::<_, false, false, true>(&k, self, ps, grid),
-            (true, false, true) => momentum::<_, true, false, true>(&k, self, ps, grid),
-            (false, true, true) => momentum::<_, false, true, true>(&k, self, ps, grid),
-            (true, true, true) => momentum::<_, true, true, true>(&k, self, ps, grid),
+            (false, false, false) => momentum::<_, false, false, false>(&k, self, ps, nb),
+            (true, false, false) => momentum::<_, true, false, false>(&k, self, ps, nb),
+            (false, true, false) => momentum::<_, false, true, false>(&k, self, ps, nb),
+            (true, true, false) => momentum::<_, true, true, false>(&k, self, ps, nb),
+            (false, false, true) => momentum::<_, false, false, true>(&k, self, ps, nb),
+            (true, false, true) => momentum::<_, true, false, true>(&k, self, ps, nb),
+            (false, true, true) => momentum::<_, false, true, true>(&k, self, ps, nb),
+            (true, true, true) => momentum::<_, true, true, true>(&k, self, ps, nb),
         })
     }
 
@@ -261,9 +261,8 @@ fn continuity<K: Kernel, const DIFFUSION: bool>(
     k: &K,
     pl: &Pipeline,
     ps: &mut Particles,
-    grid: &Grid,
+    nb: &Neighbours,
 ) {
-    let support2 = pl.support() * pl.support();
     let eta2 = 0.01 * pl.h * pl.h;
     let (pos, vel, mass, rho, kind) = (&ps.pos, &ps.vel_half, &ps.mass, &ps.rho, &ps.kind);
     let volume = &pl.volume;
@@ -286,7 +285,7 @@ fn continuity<K: Kernel, const DIFFUSION: bool>(
             let (va, rho_a) = (vel[a], rho[a]);
             let mut sum = 0.0;
             let mut diff = 0.0;
-            grid.for_each_neighbour(a, pos, support2, |b, r_ab, r2| {
+            nb.for_each(a, pos, |b, r_ab, r2| {
                 let grad = r_ab * k.grad_factor_sq(r2);
                 sum += continuity::density_rate(mass[b], &(va - vel[b]), &grad);
                 if DIFFUSION {
@@ -315,11 +314,10 @@ fn filter<K: Kernel, const XSPH: bool>(
     k: &K,
     pl: &Pipeline,
     ps: &Particles,
-    grid: &Grid,
+    nb: &Neighbours,
     ubar: &mut [Vector],
     corr: &mut [Vector],
 ) {
-    let support2 = pl.support() * pl.support();
     let (pos, vel, mass, rho) = (&ps.pos, &ps.vel_half, &ps.mass, &ps.rho);
     let volume = &pl.volume;
     let shepard = pl.model.lans.is_some_and(|l| l.shepard);
@@ -334,7 +332,7 @@ fn filter<K: Kernel, const XSPH: bool>(
             let mut sum = Vector::zeros();
             let mut weight = 0.0;
             let mut xsph = Vector::zeros();
-            grid.for_each_neighbour(a, pos, support2, |b, _r_ab, r2| {
+            nb.for_each(a, pos, |b, _r_ab, r2| {
                 let w = k.w_sq(r2);
                 let (su, sw) = lans::filter(volume[b], &vel[b], w);
                 sum += su;
@@ -366,9 +364,8 @@ fn momentum<K: Kernel, const VISCOUS: bool, const LANS: bool, const AV: bool>(
     k: &K,
     pl: &Pipeline,
     ps: &mut Particles,
-    grid: &Grid,
+    nb: &Neighbours,
 ) {
-    let support2 = pl.support() * pl.support();
     let eta2 = 0.01 * pl.h * pl.h;
     let (mu, g) = (pl.mu, pl.gravity);
     let alpha_c_h = pl.model.artificial_viscosity.unwrap_or(0.0) * pl.c * pl.h;
@@ -390,15 +387,14 @@ fn momentum<K: Kernel, const VISCOUS: bool, const LANS: bool, const AV: bool>(
             }
             let (va, rho_a, pa_rho2) = (vel[a], rho[a], p_rho2[a]);
             // A body particle feels only fluid and walls (method.md §4).
-            let body_a = kind[a] == Kind::Body;
+            let body_a = (kind[a] == Kind::Body) as i32 as f64;
             let mut sum = Vector::zeros();
             let mut lans_sum = Vector::zeros();
             let mut grad_one = Vector::zeros();
-            grid.for_each_neighbour(a, pos, support2, |b, r_ab, r2| {
-                if body_a && kind[b] == Kind::Body {
-                    return;
-                }
-                let grad = r_ab * k.grad_factor_sq(r2);
+            nb.for_each(a, pos, |b, r_ab, r2| {
+                // Every term below carries grad W: zero for a body-body pair.
+                let keep = 1.0 - body_a * ((kind[b] == Kind::Body) as i32 as f64);
+                let grad = r_ab * (keep * k.grad_factor_sq(r2));
                 let m_b = mass[b];
                 sum += momentum::pressure(m_b, pa_rho2, p_rho2[b], &grad);
                 if VISCOUS {

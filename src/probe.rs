@@ -62,7 +62,7 @@ pub fn pressure_at(scene: &Scene, sim: &Simulation, x: Vector) -> f64 {
     let (kernel, h) = (scene.kernel, scene.h());
     let support = sim.pipeline.support();
     let (mut num, mut den) = (0.0, 0.0);
-    for range in sim.grid.candidates_of_point(&x) {
+    for range in sim.neighbours.grid.candidates_of_point(&x) {
         for b in range {
             if ps.kind[b] != Kind::Fluid {
                 continue;

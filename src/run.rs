@@ -164,13 +164,18 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
         max_density_deviation: max_dev,
         time_split_seconds: TimeSplit {
             neighbours: timings.neighbours.as_secs_f64(),
-            forces: timings.forces.as_secs_f64(),
+            forces: (timings.continuity + timings.momentum + timings.filter).as_secs_f64(),
+            continuity: timings.continuity.as_secs_f64(),
+            momentum: timings.momentum.as_secs_f64(),
             filter: timings.filter.as_secs_f64(),
             integrate: timings.integrate.as_secs_f64(),
             bodies: timings.bodies.as_secs_f64(),
             health: timings.health.as_secs_f64(),
             output: output_time.as_secs_f64(),
         },
+        neighbour_builds: sim.rebuilds,
+        neighbours_per_particle: sim.neighbours.pairs() as f64 / sim.neighbours.len().max(1) as f64,
+        neighbour_list_bytes: sim.neighbours.bytes() as u64,
         outputs: {
             outputs.push("summary.json".into());
             outputs
@@ -216,6 +221,9 @@ fn blank_summary(scene: &Scene) -> Summary {
         dt_min_limit: String::new(),
         max_density_deviation: 0.0,
         time_split_seconds: TimeSplit::default(),
+        neighbour_builds: 0,
+        neighbours_per_particle: 0.0,
+        neighbour_list_bytes: 0,
         outputs: Vec::new(),
         warnings: scene.warnings(),
     }

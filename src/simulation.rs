@@ -5,18 +5,36 @@ use crate::body::{self, Body};
 use crate::energy::Accounting;
 use crate::health::{self, Unstable};
 use crate::integrator::{self, StepLimits};
-use crate::neighbours::Grid;
+use crate::neighbours::Neighbours;
 use crate::particles::Particles;
 use crate::pipeline::Pipeline;
 use crate::scene::Scene;
 use crate::setup;
 use std::time::{Duration, Instant};
 
+/// The default skin of the neighbour list, in smoothing lengths.
+pub const SKIN_OVER_H: f64 = 0.25;
+
+/// For each of `n` bodies, the largest distance of its particles from its
+/// centre (m): the reach of a rotation.
+fn body_reach(ps: &Particles, n: usize) -> Vec<f64> {
+    let mut reach = vec![0.0; n];
+    for (b, local) in ps.body.iter().zip(&ps.local) {
+        if (*b as usize) < n {
+            reach[*b as usize] = f64::max(reach[*b as usize], local.norm());
+        }
+    }
+    reach
+}
+
 /// Wall time spent in each part of the step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Timings {
     pub neighbours: Duration,
-    pub forces: Duration,
+    /// The continuity pass.
+    pub continuity: Duration,
+    /// The equation of state and the momentum pass.
+    pub momentum: Duration,
     pub integrate: Duration,
     pub bodies: Duration,
     pub health: Duration,
@@ -28,7 +46,21 @@ pub struct Timings {
 pub struct Simulation {
     pub particles: Particles,
     pub bodies: Vec<Body>,
-    pub grid: Grid,
+    /// The neighbour list (and its cell grid) of the last rebuild.
+    pub neighbours: Neighbours,
+    /// The skin (m) the list is built with, beyond the kernel support: the
+    /// list is rebuilt when a particle may have moved half of it.
+    pub skin: f64,
+    /// The skin of the current list (m): `skin`, or more when one step
+    /// moves particles further than `skin` allows.
+    list_skin: f64,
+    /// An upper bound on how far (m) any particle has moved since the last
+    /// rebuild: the sum over half drifts of tau times the fastest drift.
+    moved: f64,
+    /// How many times the neighbour list was built.
+    pub rebuilds: u64,
+    /// For each body, the largest distance of its particles from its centre (m).
+    body_reach: Vec<f64>,
     pub pipeline: Pipeline,
     /// Simulated time since the start (s).
     pub t: f64,
@@ -82,7 +114,12 @@ impl Simulation {
         let mut sim = Simulation {
             particles,
             bodies,
-            grid: Grid::default(),
+            neighbours: Neighbours::default(),
+            skin: SKIN_OVER_H * scene.h(),
+            list_skin: 0.0,
+            moved: 0.0,
+            rebuilds: 0,
+            body_reach: Vec::new(),
             pipeline,
             t: 0.0,
             steps: 0,
@@ -101,6 +138,7 @@ impl Simulation {
             max_energy_drift: scene.health.max_energy_drift,
             max_wall_penetration,
         };
+        sim.body_reach = body_reach(&sim.particles, sim.bodies.len());
         sim.energy0 = sim.energy().total();
         sim.check_positions()?;
         sim.evaluate();
@@ -110,26 +148,48 @@ impl Simulation {
         Ok(sim)
     }
 
-    /// Rebuilds the neighbour grid on the current positions, reordering
-    /// the particles by cell. `skin` (m) widens the cells beyond the kernel
-    /// support so that the grid stays valid while particles move by up to
+    /// Rebuilds the neighbour list on the current positions, reordering
+    /// the particles by cell. `skin` (m) widens the list beyond the kernel
+    /// support so that it stays valid while particles move by up to
     /// skin/2 each.
     fn rebuild(&mut self, skin: f64) {
         let t0 = Instant::now();
-        let (grid, order) = Grid::build(&self.particles.pos, self.pipeline.support() + skin);
-        self.particles.permute(&order);
+        let radius = self.pipeline.support() + skin;
+        let (list, order) = Neighbours::build(&mut self.particles, radius);
         // (Empty before the first filter pass.)
         if self.pipeline.model.drift_correction() && !self.pipeline.drift_correction.is_empty() {
             crate::particles::reorder(&mut self.pipeline.drift_correction, &order);
         }
-        self.grid = grid;
+        self.neighbours = list;
+        self.list_skin = skin;
+        self.moved = 0.0;
+        self.rebuilds += 1;
         self.timings.neighbours += t0.elapsed();
+    }
+
+    /// Sets the skin of the neighbour list (m) and has the next step
+    /// rebuild it. Zero rebuilds the list at every step.
+    pub fn set_skin(&mut self, skin: f64) {
+        self.skin = skin.max(0.0);
+        self.list_skin = 0.0;
+    }
+
+    /// The fastest any body particle can move while its body drifts at its
+    /// half-step velocity: |u_c| + |omega| r_max (a rotation moves a point
+    /// along a chord, never further than the arc).
+    fn body_speed_bound(&self) -> f64 {
+        self.bodies
+            .iter()
+            .zip(&self.body_reach)
+            .map(|(b, r)| b.vel_half.norm() + b.omega_half.abs() * r)
+            .fold(0.0, f64::max)
     }
 
     fn continuity(&mut self) {
         let t0 = Instant::now();
-        self.pipeline.continuity(&mut self.particles, &self.grid);
-        self.timings.forces += t0.elapsed();
+        self.pipeline
+            .continuity(&mut self.particles, &self.neighbours);
+        self.timings.continuity += t0.elapsed();
     }
 
     /// The filter pass (if the model has one), the momentum pass, then the
@@ -137,12 +197,13 @@ impl Simulation {
     fn momentum(&mut self) {
         if self.pipeline.model.filter_pass() {
             let t0 = Instant::now();
-            self.pipeline.filter(&self.particles, &self.grid);
+            self.pipeline.filter(&self.particles, &self.neighbours);
             self.timings.filter += t0.elapsed();
         }
         let t0 = Instant::now();
-        self.pipeline.momentum(&mut self.particles, &self.grid);
-        self.timings.forces += t0.elapsed();
+        self.pipeline
+            .momentum(&mut self.particles, &self.neighbours);
+        self.timings.momentum += t0.elapsed();
         if !self.bodies.is_empty() {
             let t1 = Instant::now();
             body::reduce_forces(&self.particles, &mut self.bodies);
@@ -174,7 +235,7 @@ impl Simulation {
     /// The rates of the initial state.
     fn evaluate(&mut self) {
         self.particles.vel_half.clone_from(&self.particles.vel);
-        self.rebuild(0.0);
+        self.rebuild(self.skin);
         self.continuity();
         self.momentum();
     }
@@ -182,10 +243,13 @@ impl Simulation {
     /// Advances by one leapfrog step (see `integrator`) of at most
     /// `dt_max` (s), the stability limit permitting; returns the step taken.
     ///
-    /// The grid is built once, at the middle of the step, with cells
-    /// widened by dt |u|_max: every particle then moves at most half that
-    /// before the end of the step, so the grid still holds every pair within
-    /// the kernel support for the momentum pass at the end positions.
+    /// The neighbour list is checked at the middle of the step: it must
+    /// hold every pair within the kernel support at the middle and at the
+    /// end of the step. Each half drift moves a particle by at most
+    /// dt/2 |u|_max (the fastest fluid drift, or body bound), so the list
+    /// is rebuilt, here, when the distance moved since its build could
+    /// exceed half its skin by the end of the step; the new skin is at
+    /// least dt |u|_max, so that it lasts to the end of this step.
     /// Bodies take the same kicks (eqs. 22, 23, with the force and torque
     /// of the last momentum pass) and drifts, and their particles are
     /// placed rigidly after each drift (eq. 21).
@@ -199,13 +263,19 @@ impl Simulation {
             self.drift_bodies(0.5 * dt);
         }
         let u_max = integrator::first_kick(&mut self.particles, dt);
-        let u_max = u_max.max(self.drift_fluid(0.5 * dt));
+        let u_max = u_max
+            .max(self.drift_fluid(0.5 * dt))
+            .max(self.body_speed_bound());
         self.timings.integrate += t0.elapsed();
+        let half_drift = 0.5 * dt * u_max;
         self.t += dt;
         self.steps += 1;
         self.dt = dt;
         self.check_positions()?;
-        self.rebuild(dt * u_max);
+        self.moved += half_drift;
+        if 2.0 * (self.moved + half_drift) > self.list_skin {
+            self.rebuild(self.skin.max(2.0 * half_drift));
+        }
         self.continuity();
         let t1 = Instant::now();
         integrator::advance_density(&mut self.particles, dt);
@@ -214,6 +284,7 @@ impl Simulation {
             self.drift_bodies(0.5 * dt);
         }
         self.timings.integrate += t1.elapsed();
+        self.moved += half_drift;
         self.check_positions()?;
         self.momentum();
         let t2 = Instant::now();
@@ -291,7 +362,8 @@ impl Simulation {
 
     fn check_state_inner(&mut self) -> Result<(), Unstable> {
         let ps = &self.particles;
-        if let Some(i) = health::first_non_finite(ps) {
+        let scan = health::scan(ps, self.pipeline.rho0);
+        if let Some(i) = scan.non_finite {
             return Err(Unstable {
                 reason: format!(
                     "non-finite state of {} at {}",
@@ -300,7 +372,7 @@ impl Simulation {
                 ),
             });
         }
-        let (dev, at) = health::max_density_deviation(ps, self.pipeline.rho0);
+        let (dev, at) = (scan.density_deviation, scan.deviation_at);
         if dev > self.max_density_deviation_limit {
             let at = at.map(|i| health::describe(ps, i)).unwrap_or_default();
             return Err(Unstable {
@@ -338,8 +410,7 @@ impl Simulation {
                 });
             }
         }
-        let ps = &self.particles;
-        let (u_max, a_max) = integrator::extremes(ps);
+        let (u_max, a_max) = (scan.u_max, scan.a_max);
         let (dt_limit, which) = self.limits.limit(u_max, a_max);
         self.dt_limit = dt_limit;
         if dt_limit < self.dt_min {

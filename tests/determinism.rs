@@ -1,5 +1,7 @@
 //! The same scene gives the same numbers whatever the thread count.
 
+mod common;
+
 use std::process::Command;
 
 fn run(scene: &str, set: &[&str], threads: &str, out: &std::path::Path) -> Vec<u8> {
@@ -67,4 +69,61 @@ fn every_model_term_is_identical_on_one_and_two_threads() {
             "xsph=0.5",
         ],
     );
+}
+
+/// The Verlet list's skin changes which steps rebuild it, and so the order
+/// of the particles and of each sum, but nothing else: a dam break and a
+/// water entry (body, walls) stepped with the default skin and with no skin
+/// (a rebuild every step, as before the list) agree to round-off.
+#[test]
+fn the_neighbour_skin_changes_results_only_by_round_off() {
+    use splashdown::simulation::Simulation;
+    for (name, set, steps) in [
+        ("dam_break.rhai", vec![("dx", "0.0028575")], 400),
+        ("water_entry_half_buoyant.rhai", vec![("dx", "0.02")], 300),
+    ] {
+        let scene = common::load(name, &set);
+        let mut with_skin = Simulation::new(&scene).unwrap();
+        let mut no_skin = Simulation::new(&scene).unwrap();
+        no_skin.set_skin(0.0);
+        for _ in 0..steps {
+            with_skin.step(f64::INFINITY).unwrap();
+            no_skin.step(f64::INFINITY).unwrap();
+        }
+        assert_eq!(
+            no_skin.rebuilds,
+            steps as u64 + 1,
+            "{name}: no skin rebuilds every step"
+        );
+        assert!(
+            with_skin.rebuilds * 3 < no_skin.rebuilds,
+            "{name}: the skin lets the list last ({} builds in {steps} steps)",
+            with_skin.rebuilds
+        );
+        // Same particle, by identity: positions within 1e-9 dx, densities
+        // within 1e-9 relative.
+        let by_id = |sim: &Simulation| {
+            let ps = &sim.particles;
+            let mut v: Vec<_> = (0..ps.len())
+                .map(|i| (ps.id[i], ps.pos[i], ps.rho[i]))
+                .collect();
+            v.sort_by_key(|e| e.0);
+            v
+        };
+        let (a, b) = (by_id(&with_skin), by_id(&no_skin));
+        let dx = scene.dx;
+        for (x, y) in a.iter().zip(&b) {
+            assert!(
+                (x.1 - y.1).norm() < 1e-9 * dx,
+                "{name}: particle {} moved apart",
+                x.0
+            );
+            assert!(
+                ((x.2 - y.2) / y.2).abs() < 1e-9,
+                "{name}: density of {}",
+                x.0
+            );
+        }
+        assert!((with_skin.t - no_skin.t).abs() < 1e-12 * no_skin.t);
+    }
 }

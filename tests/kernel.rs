@@ -170,3 +170,29 @@ fn gradient_consistency_on_a_lattice() {
         2e-3,
     );
 }
+
+/// The inlined exp of the Gaussian agrees with the C library's to within
+/// two units in the last place over the range the kernel uses (and far
+/// beyond it), and is exact at 0.
+#[test]
+fn inlined_exp_matches_the_library_to_round_off() {
+    use splashdown::kernel::exp;
+    assert_eq!(exp(0.0), 1.0);
+    let mut worst: f64 = 0.0;
+    let n = 200_000;
+    for i in 0..=n {
+        let x = -700.0 + 1400.0 * i as f64 / n as f64;
+        let (mine, libm) = (exp(x), x.exp());
+        let ulp = libm * f64::EPSILON;
+        worst = worst.max(((mine - libm) / ulp).abs());
+    }
+    // Densely where the kernel lives: q^2 in [0, 12].
+    for i in 0..=n {
+        let x = -12.0 * i as f64 / n as f64;
+        let (mine, libm) = (exp(x), x.exp());
+        worst = worst.max(((mine - libm) / (libm * f64::EPSILON)).abs());
+    }
+    assert!(worst <= 2.0, "worst error {worst} ulp");
+    // Far below the range: small and finite, never NaN or negative.
+    assert!(exp(-1e6) >= 0.0 && exp(-1e6) < 1e-300);
+}

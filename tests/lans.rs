@@ -8,7 +8,7 @@ mod common;
 use common::Lcg;
 use splashdown::dim::Vector;
 use splashdown::kernel::{Gaussian, Kernel};
-use splashdown::neighbours::Grid;
+use splashdown::neighbours::Neighbours;
 use splashdown::particles::Kind;
 use splashdown::scene::load_source;
 use splashdown::simulation::Simulation;
@@ -79,7 +79,7 @@ fn the_filter_reproduces_uniform_and_linear_fields_in_the_interior() {
     };
     let filtered = |sim: &mut Simulation, field: &dyn Fn(&Vector) -> Vector| {
         set_velocity(sim, field);
-        sim.pipeline.filter(&sim.particles, &sim.grid);
+        sim.pipeline.filter(&sim.particles, &sim.neighbours);
         sim.pipeline.ubar.clone()
     };
 
@@ -153,8 +153,8 @@ fn the_lans_term_of_a_uniform_field_vanishes_where_it_should() {
 
     let mut sim = square(r#"model("lans", #{ form: "difference", shepard: true });"#);
     set_velocity(&mut sim, |_| u);
-    sim.pipeline.filter(&sim.particles, &sim.grid);
-    sim.pipeline.momentum(&mut sim.particles, &sim.grid);
+    sim.pipeline.filter(&sim.particles, &sim.neighbours);
+    sim.pipeline.momentum(&mut sim.particles, &sim.neighbours);
     let worst = sim
         .particles
         .acc
@@ -168,8 +168,8 @@ fn the_lans_term_of_a_uniform_field_vanishes_where_it_should() {
 
     let mut sim = square(r#"model("lans", #{ form: "paper" });"#);
     set_velocity(&mut sim, |_| u);
-    sim.pipeline.filter(&sim.particles, &sim.grid);
-    sim.pipeline.momentum(&mut sim.particles, &sim.grid);
+    sim.pipeline.filter(&sim.particles, &sim.neighbours);
+    sim.pipeline.momentum(&mut sim.particles, &sim.neighbours);
     let ps = &sim.particles;
     let (mut inner, mut surface) = (0.0_f64, 0.0_f64);
     for i in 0..ps.len() {
@@ -191,7 +191,7 @@ fn the_lans_term_of_a_uniform_field_vanishes_where_it_should() {
 }
 
 /// A disordered state: positions off the lattice, densities off rho0,
-/// random velocities. The grid is rebuilt for the new positions.
+/// random velocities. The neighbour list is rebuilt for the new positions.
 fn disorder(sim: &mut Simulation, seed: u64) {
     let mut rng = Lcg(seed);
     let ps = &mut sim.particles;
@@ -202,9 +202,8 @@ fn disorder(sim: &mut Simulation, seed: u64) {
         ps.vel[i] = u;
         ps.vel_half[i] = u;
     }
-    let (grid, order) = Grid::build(&ps.pos, sim.pipeline.support());
-    ps.permute(&order);
-    sim.grid = grid;
+    let (list, _) = Neighbours::build(ps, sim.pipeline.support());
+    sim.neighbours = list;
 }
 
 /// Eqs. 7 and 17 summed directly over every pair within the support, with
@@ -296,8 +295,8 @@ fn the_momentum_pass_is_eq_7_and_with_lans_eq_7_plus_eq_17() {
     for (model, lans) in cases {
         let mut sim = square(model);
         disorder(&mut sim, 7);
-        sim.pipeline.filter(&sim.particles, &sim.grid);
-        sim.pipeline.momentum(&mut sim.particles, &sim.grid);
+        sim.pipeline.filter(&sim.particles, &sim.neighbours);
+        sim.pipeline.momentum(&mut sim.particles, &sim.neighbours);
         let expected = direct(&sim, lans);
         let err = worst_relative(&sim, &expected);
         assert!(
@@ -327,7 +326,7 @@ fn fourtakas_diffusion_leaves_hydrostatic_water_alone_molteni_does_not() {
         let mut sim = square(&format!(
             r#"gravity(0.0, -9.81); density_diffusion("{scheme}", 0.1);"#
         ));
-        sim.pipeline.continuity(&mut sim.particles, &sim.grid);
+        sim.pipeline.continuity(&mut sim.particles, &sim.neighbours);
         sim.particles
             .drho
             .iter()
@@ -361,7 +360,7 @@ fn artificial_viscosity_conserves_momentum_and_acts_only_in_compression() {
             Some(f) => set_velocity(&mut sim, f),
             None => disorder(&mut sim, 11),
         }
-        sim.pipeline.momentum(&mut sim.particles, &sim.grid);
+        sim.pipeline.momentum(&mut sim.particles, &sim.neighbours);
         let ps = &sim.particles;
         (ps.acc.clone(), ps.mass.clone())
     };
@@ -391,7 +390,7 @@ fn artificial_viscosity_conserves_momentum_and_acts_only_in_compression() {
 fn xsph_corrects_nothing_in_uniform_flow_and_carries_no_momentum() {
     let mut sim = square("xsph(0.5);");
     set_velocity(&mut sim, |_| Vector::new(1.3, -0.7));
-    sim.pipeline.filter(&sim.particles, &sim.grid);
+    sim.pipeline.filter(&sim.particles, &sim.neighbours);
     let worst = sim
         .pipeline
         .drift_correction
@@ -401,7 +400,7 @@ fn xsph_corrects_nothing_in_uniform_flow_and_carries_no_momentum() {
     assert!(worst < 1e-13, "uniform flow: correction {worst:.3e} m/s");
 
     disorder(&mut sim, 3);
-    sim.pipeline.filter(&sim.particles, &sim.grid);
+    sim.pipeline.filter(&sim.particles, &sim.neighbours);
     let ps = &sim.particles;
     let (mut total, mut size) = (Vector::zeros(), 0.0);
     for (d, m) in sim.pipeline.drift_correction.iter().zip(&ps.mass) {

@@ -106,3 +106,51 @@ fn order_is_a_stable_counting_sort() {
         assert!(c(a) < c(b) || (c(a) == c(b) && w[0] < w[1]));
     }
 }
+
+/// The Verlet list holds exactly the pairs within its radius at the build,
+/// each particle's neighbours in the grid's order, and stays a superset of
+/// the pairs within the support while particles move by less than half the
+/// skin.
+#[test]
+fn verlet_list_holds_every_pair_within_the_support_until_half_the_skin() {
+    use splashdown::neighbours::Neighbours;
+    use splashdown::particles::{Kind, Particles};
+    let mut rng = Lcg(11);
+    let (support, skin) = (0.1, 0.02);
+    let mut ps = Particles::default();
+    for _ in 0..1200 {
+        let x = Vector::new(rng.next() * 1.1, rng.next() * 0.6);
+        ps.push(Kind::Fluid, x, 1000.0, 1.0);
+    }
+    let original = ps.pos.clone();
+    let (list, order) = Neighbours::build(&mut ps, support + skin);
+    assert_eq!(list.len(), ps.len());
+    // Exactly the brute-force pairs within support + skin, by original index.
+    let mut listed = BTreeSet::new();
+    for a in 0..ps.len() {
+        let nb = list.of(a);
+        // Rows come in order and cells within a row, so indices rise.
+        assert!(nb.windows(2).all(|w| w[0] < w[1]));
+        for &b in nb {
+            listed.insert((order[a] as usize, order[b as usize] as usize));
+        }
+    }
+    assert_eq!(listed, pairs_brute(&original, support + skin));
+    assert_eq!(list.pairs(), listed.len());
+    // Move every particle by just under skin / 2 in a random direction:
+    // every pair now within the support is still listed.
+    for x in ps.pos.iter_mut() {
+        let angle = rng.next() * std::f64::consts::TAU;
+        *x += Vector::new(angle.cos(), angle.sin()) * (0.499 * skin);
+    }
+    let mut missing = 0;
+    for a in 0..ps.len() {
+        let nb: BTreeSet<u32> = list.of(a).iter().copied().collect();
+        for b in 0..ps.len() {
+            if (ps.pos[a] - ps.pos[b]).norm() < support && !nb.contains(&(b as u32)) {
+                missing += 1;
+            }
+        }
+    }
+    assert_eq!(missing, 0, "pairs within the support missing from the list");
+}

@@ -1,13 +1,15 @@
 //! The scene the benchmarks share: a square block of still water in
 //! hydrostatic balance in a tank with three layers of wall particles, built
 //! through the scene language, with fluid positions jittered by up to 5 % of
-//! dx and sorted by cell once.
+//! dx and sorted by cell once; and the naive loop the step is measured
+//! against (`naive_step`).
 #![allow(dead_code)]
 
 use rayon::prelude::*;
-use splashdown::neighbours::Grid;
+use splashdown::neighbours::{Grid, Neighbours};
 use splashdown::particles::{Kind, Particles};
 use splashdown::pipeline::Pipeline;
+use splashdown::scene::Scene;
 use std::path::Path;
 
 /// Target total particle counts (fluid plus walls).
@@ -28,6 +30,15 @@ density(1000.0);
 viscosity(1.0e-3);
 gravity(0.0, -g);
 sound_speed(10.0 * sqrt(2.0 * g * side));
+
+// A disordered start for whole steps (`benches/step.rs`).
+let jitter_fraction = param("jitter", 0.0);
+if jitter_fraction > 0.0 { jitter(jitter_fraction); }
+
+// A floating cylinder (the passes benchmark's body reduction).
+if param("body", false) {
+    body(#{ shape: "circle", radius: 0.1 * side, x: 0.5 * side, y: side, density: 500.0 });
+}
 
 // The model: NS by default; the passes benchmark varies it.
 let name = param("model", "ns");
@@ -57,18 +68,15 @@ pub fn block_side(target: usize) -> usize {
 }
 
 /// Builds the scene's particles with the given kernel, jitters the fluid,
-/// and sorts them by cell once. Returns the particles (sorted), the grid on
-/// them and the pipeline.
-pub fn setup(target: usize, kernel: &str) -> (Particles, Grid, Pipeline) {
+/// and sorts them by cell once. Returns the particles (sorted), the
+/// neighbour list on them (with a run's default skin) and the pipeline.
+pub fn setup(target: usize, kernel: &str) -> (Particles, Neighbours, Pipeline) {
     setup_with(target, kernel, &[])
 }
 
-/// `setup` with more of the script's parameters set (the model's).
-pub fn setup_with(
-    target: usize,
-    kernel: &str,
-    set: &[(&str, &str)],
-) -> (Particles, Grid, Pipeline) {
+/// The benchmark scene at about `target` particles, with more of the
+/// script's parameters set.
+pub fn scene(target: usize, kernel: &str, set: &[(&str, &str)]) -> Scene {
     let mut overrides: splashdown::scene::params::Overrides = [
         ("n".to_string(), block_side(target).to_string()),
         ("margin".to_string(), MARGIN.to_string()),
@@ -79,14 +87,23 @@ pub fn setup_with(
     for (k, v) in set {
         overrides.insert(k.to_string(), v.to_string());
     }
-    let scene = splashdown::scene::load_source(SCRIPT, Path::new("bench.rhai"), &overrides)
-        .unwrap_or_else(|e| panic!("benchmark scene: {e}"));
+    splashdown::scene::load_source(SCRIPT, Path::new("bench.rhai"), &overrides)
+        .unwrap_or_else(|e| panic!("benchmark scene: {e}"))
+}
+
+/// `setup` with more of the script's parameters set (the model's).
+pub fn setup_with(
+    target: usize,
+    kernel: &str,
+    set: &[(&str, &str)],
+) -> (Particles, Neighbours, Pipeline) {
+    let scene = scene(target, kernel, set);
     let mut ps = splashdown::setup::particles(&scene);
     jitter_fluid(&mut ps, 0.05 * scene.dx);
     let pipeline = Pipeline::new(&scene);
-    let (grid, order) = Grid::build(&ps.pos, pipeline.support());
-    ps.permute(&order);
-    (ps, grid, pipeline)
+    let skin = splashdown::simulation::SKIN_OVER_H * scene.h();
+    let (list, _) = Neighbours::build(&mut ps, pipeline.support() + skin);
+    (ps, list, pipeline)
 }
 
 /// Moves every fluid particle by a deterministic pseudo-random offset of at
@@ -109,10 +126,11 @@ pub fn jitter_fluid(ps: &mut Particles, amplitude: f64) {
     }
 }
 
-/// Number of ordered pairs (a, b) closer than the grid radius, self pairs
-/// included, counted in parallel like the pipeline's passes.
-pub fn count_pairs(ps: &Particles, grid: &Grid) -> usize {
-    let radius2 = grid.radius() * grid.radius();
+/// Number of ordered pairs (a, b) closer than `radius`, self pairs
+/// included, found through the cell grid's candidates and counted in
+/// parallel like the pipeline's passes.
+pub fn count_pairs(ps: &Particles, grid: &Grid, radius: f64) -> usize {
+    let radius2 = radius * radius;
     let pos = &ps.pos;
     (0..ps.len())
         .into_par_iter()
@@ -132,13 +150,100 @@ pub fn count_pairs(ps: &Particles, grid: &Grid) -> usize {
         .sum()
 }
 
-/// Prints the particle count and the mean number of neighbours per particle.
-pub fn report(bench: &str, ps: &Particles, grid: &Grid) {
+/// Prints the particle count, the mean number of neighbours per particle
+/// within the kernel support, and the mean list length (support + skin).
+pub fn report(bench: &str, ps: &Particles, list: &Neighbours, support: f64) {
     let n = ps.len();
-    let (fluid, wall, _) = ps.count_by_kind();
-    let neighbours = (count_pairs(ps, grid) - n) as f64 / n as f64;
+    let (fluid, wall, body) = ps.count_by_kind();
+    let neighbours = (count_pairs(ps, &list.grid, support) - n) as f64 / n as f64;
+    let listed = (list.pairs() - n) as f64 / n as f64;
     eprintln!(
-        "{bench}: {n} particles ({fluid} fluid, {wall} wall), \
-         mean {neighbours:.2} neighbours per particle (self excluded)"
+        "{bench}: {n} particles ({fluid} fluid, {wall} wall, {body} body), \
+         mean {neighbours:.2} neighbours per particle within the support \
+         and {listed:.2} in the list (self excluded)"
     );
+}
+
+/// The yardstick: one step of a naive weakly compressible SPH loop, as one
+/// would first write it. A cell grid rebuilt (and the particles sorted) every
+/// step; one fused gather pass per particle over the candidates of its nine
+/// cells, testing each distance, with the Gaussian cut at 3h evaluated by
+/// the C library's exp; the continuity and momentum sums of eqs. 6 and 7
+/// (pressure, Morris viscosity, gravity) in that one pass; then a
+/// symplectic Euler update. Same particles, kernel, h and constants as the
+/// pipeline; not the project's integrator (one evaluation per step instead
+/// of two), so it is the loop to beat, not a reference for results.
+pub struct Naive {
+    pub h: f64,
+    pub rho0: f64,
+    pub c: f64,
+    pub mu: f64,
+    pub g: f64,
+    p_rho2: Vec<f64>,
+}
+
+impl Naive {
+    pub fn new(pl: &Pipeline) -> Self {
+        Naive {
+            h: pl.h,
+            rho0: pl.rho0,
+            c: pl.c,
+            mu: pl.mu,
+            g: pl.gravity.y,
+            p_rho2: Vec::new(),
+        }
+    }
+
+    pub fn step(&mut self, ps: &mut Particles, dt: f64) {
+        use std::f64::consts::PI;
+        let support = 3.0 * self.h;
+        let (grid, order) = Grid::build(&ps.pos, support);
+        ps.permute(&order);
+        let (rho0, c2) = (self.rho0, self.c * self.c);
+        self.p_rho2 = ps.rho.iter().map(|&r| c2 * (r - rho0) / (r * r)).collect();
+        let inv_h2 = 1.0 / (self.h * self.h);
+        let norm = 1.0 / (PI * self.h * self.h);
+        let (eta2, mu, g, s2) = (0.01 * self.h * self.h, self.mu, self.g, support * support);
+        let (pos, vel, mass, rho, kind, pr2) =
+            (&ps.pos, &ps.vel, &ps.mass, &ps.rho, &ps.kind, &self.p_rho2);
+        let rates: Vec<(f64, [f64; 2])> = (0..ps.len())
+            .into_par_iter()
+            .with_min_len(256)
+            .map(|a| {
+                let (xa, ua) = (pos[a], vel[a]);
+                let (mut drho, mut acc) = (0.0, [0.0, 0.0]);
+                for range in grid.candidates(a) {
+                    for b in range {
+                        let r = xa - pos[b];
+                        let r2 = r.norm_squared();
+                        if r2 >= s2 || b == a {
+                            continue;
+                        }
+                        let f = -2.0 * inv_h2 * norm * (-r2 * inv_h2).exp();
+                        let (gx, gy) = (r.x * f, r.y * f);
+                        let u = ua - vel[b];
+                        drho += mass[b] * (u.x * gx + u.y * gy);
+                        let p = -mass[b] * (pr2[a] + pr2[b]);
+                        let v = 2.0 * mu * mass[b] * (r.x * gx + r.y * gy)
+                            / (rho[a] * rho[b] * (r2 + eta2));
+                        acc[0] += p * gx + v * u.x;
+                        acc[1] += p * gy + v * u.y;
+                    }
+                }
+                if kind[a] == Kind::Fluid {
+                    acc[1] += g;
+                }
+                (drho, acc)
+            })
+            .collect();
+        for (i, (drho, acc)) in rates.into_iter().enumerate() {
+            ps.rho[i] += dt * drho;
+            if ps.kind[i] == Kind::Fluid {
+                ps.vel[i].x += dt * acc[0];
+                ps.vel[i].y += dt * acc[1];
+                let u = ps.vel[i];
+                ps.pos[i] += u * dt;
+            }
+        }
+    }
 }

@@ -30,8 +30,14 @@ pub struct ErrorEntry {
 /// Wall seconds per part of the step.
 #[derive(Clone, Debug, Default, Serialize, PartialEq)]
 pub struct TimeSplit {
+    /// Grid builds, particle reordering and neighbour lists.
     pub neighbours: f64,
+    /// The force passes: `continuity` + `momentum` (+ `filter`).
     pub forces: f64,
+    /// The continuity pass (eq. 6, with density diffusion if any).
+    pub continuity: f64,
+    /// The equation of state and the momentum pass (eqs. 7, 8, 17).
+    pub momentum: f64,
     /// The filter pass of LANS and XSPH (0 when the model has none).
     pub filter: f64,
     pub integrate: f64,
@@ -73,6 +79,13 @@ pub struct Summary {
     /// Largest max |rho/rho0 - 1| over the output instants.
     pub max_density_deviation: f64,
     pub time_split_seconds: TimeSplit,
+    /// How many times the neighbour list was built (once per step before
+    /// the Verlet list; now when the skin is used up).
+    pub neighbour_builds: u64,
+    /// Mean list length per particle (self included) at the last build,
+    /// and the list's memory at that build (bytes).
+    pub neighbours_per_particle: f64,
+    pub neighbour_list_bytes: u64,
     pub outputs: Vec<String>,
     /// What `Scene::warnings` found (a sound speed too low, a Courant
     /// number above 1).
