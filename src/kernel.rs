@@ -39,7 +39,8 @@ pub trait Kernel: Copy + Send + Sync {
 /// x = k ln 2 + r with k the nearest integer to x / ln 2 and |r| <= ln2 / 2
 /// (ln 2 split in two parts so that r is exact to round-off), e^r by its
 /// Taylor series to r^13 (truncation below 1e-17 relative), and 2^k built
-/// in the exponent bits. The rounding of x / ln 2 adds 1.5 * 2^52, which
+/// in the exponent bits (the polynomial by Estrin's scheme: see below). The
+/// rounding of x / ln 2 adds 1.5 * 2^52, which
 /// leaves k in the low bits of the sum: no conversion to an integer type.
 #[inline(always)]
 pub fn exp(x: f64) -> f64 {
@@ -50,21 +51,24 @@ pub fn exp(x: f64) -> f64 {
     let t = x * std::f64::consts::LOG2_E + SHIFT;
     let k = t - SHIFT;
     let r = (x - k * LN2_HI) - k * LN2_LO;
-    // Horner, highest power first: 1/13!, ..., 1/1!, 1.
-    let mut p = 1.0 / 6_227_020_800.0;
-    p = p * r + 1.0 / 479_001_600.0;
-    p = p * r + 1.0 / 39_916_800.0;
-    p = p * r + 1.0 / 3_628_800.0;
-    p = p * r + 1.0 / 362_880.0;
-    p = p * r + 1.0 / 40_320.0;
-    p = p * r + 1.0 / 5_040.0;
-    p = p * r + 1.0 / 720.0;
-    p = p * r + 1.0 / 120.0;
-    p = p * r + 1.0 / 24.0;
-    p = p * r + 1.0 / 6.0;
-    p = p * r + 0.5;
-    p = p * r + 1.0;
-    p = p * r + 1.0;
+    // Estrin's scheme: pairs of terms, combined with r^2, r^4, r^8, so the
+    // dependency chain is four multiplications deep rather than thirteen.
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let q0 = 1.0 + r;
+    let q1 = 1.0 / 2.0 + r * (1.0 / 6.0);
+    let q2 = 1.0 / 24.0 + r * (1.0 / 120.0);
+    let q3 = 1.0 / 720.0 + r * (1.0 / 5_040.0);
+    let q4 = 1.0 / 40_320.0 + r * (1.0 / 362_880.0);
+    let q5 = 1.0 / 3_628_800.0 + r * (1.0 / 39_916_800.0);
+    let q6 = 1.0 / 479_001_600.0 + r * (1.0 / 6_227_020_800.0);
+    let s0 = q0 + q1 * r2;
+    let s1 = q2 + q3 * r2;
+    let s2 = q4 + q5 * r2;
+    let u0 = s0 + s1 * r4;
+    let u1 = s2 + q6 * r4;
+    let p = u0 + u1 * r8;
     // The low bits of t hold k (two's complement offset by SHIFT's bits).
     let k_bits = t.to_bits().wrapping_sub(SHIFT.to_bits());
     let scale = f64::from_bits(k_bits.wrapping_add(1023) << 52);

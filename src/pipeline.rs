@@ -285,17 +285,22 @@ fn continuity<K: Kernel, const DIFFUSION: bool>(
             let (va, rho_a) = (vel[a], rho[a]);
             let mut sum = 0.0;
             let mut diff = 0.0;
-            nb.for_each(a, pos, |b, r_ab, r2| {
-                let grad = r_ab * k.grad_factor_sq(r2);
-                sum += continuity::density_rate(mass[b], &(va - vel[b]), &grad);
-                if DIFFUSION {
-                    let fluid_b = (kind[b] == Kind::Fluid) as i32 as f64;
-                    diff += fluid_b
-                        * diffusion::density_diffusion(
-                            volume[b], rho_a, rho[b], hydro, &g, &r_ab, r2, eta2, &grad,
-                        );
-                }
-            });
+            nb.for_each_with(
+                a,
+                pos,
+                |r2| k.grad_factor_sq(r2),
+                |b, r_ab, r2, f| {
+                    let grad = r_ab * f;
+                    sum += continuity::density_rate(mass[b], &(va - vel[b]), &grad);
+                    if DIFFUSION {
+                        let fluid_b = (kind[b] == Kind::Fluid) as i32 as f64;
+                        diff += fluid_b
+                            * diffusion::density_diffusion(
+                                volume[b], rho_a, rho[b], hydro, &g, &r_ab, r2, eta2, &grad,
+                            );
+                    }
+                },
+            );
             if DIFFUSION {
                 let fluid_a = (kind[a] == Kind::Fluid) as i32 as f64;
                 sum += fluid_a * delta_hc * diff;
@@ -332,15 +337,19 @@ fn filter<K: Kernel, const XSPH: bool>(
             let mut sum = Vector::zeros();
             let mut weight = 0.0;
             let mut xsph = Vector::zeros();
-            nb.for_each(a, pos, |b, _r_ab, r2| {
-                let w = k.w_sq(r2);
-                let (su, sw) = lans::filter(volume[b], &vel[b], w);
-                sum += su;
-                weight += sw;
-                if XSPH {
-                    xsph += lans::xsph(mass[b], rho_a, rho[b], &(vel[b] - ua), w);
-                }
-            });
+            nb.for_each_with(
+                a,
+                pos,
+                |r2| k.w_sq(r2),
+                |b, _r_ab, _r2, w| {
+                    let (su, sw) = lans::filter(volume[b], &vel[b], w);
+                    sum += su;
+                    weight += sw;
+                    if XSPH {
+                        xsph += lans::xsph(mass[b], rho_a, rho[b], &(vel[b] - ua), w);
+                    }
+                },
+            );
             // The self pair makes weight > 0.
             *ubar_a = if shepard { sum / weight } else { sum };
             *corr_a = (*ubar_a - ua) * advect_ubar;
@@ -391,29 +400,35 @@ fn momentum<K: Kernel, const VISCOUS: bool, const LANS: bool, const AV: bool>(
             let mut sum = Vector::zeros();
             let mut lans_sum = Vector::zeros();
             let mut grad_one = Vector::zeros();
-            nb.for_each(a, pos, |b, r_ab, r2| {
-                // Every term below carries grad W: zero for a body-body pair.
-                let keep = 1.0 - body_a * ((kind[b] == Kind::Body) as i32 as f64);
-                let grad = r_ab * (keep * k.grad_factor_sq(r2));
-                let m_b = mass[b];
-                sum += momentum::pressure(m_b, pa_rho2, p_rho2[b], &grad);
-                if VISCOUS {
-                    let u_ab = va - vel[b];
-                    sum +=
-                        momentum::viscosity(mu, m_b, rho_a, rho[b], &r_ab, r2, eta2, &grad, &u_ab);
-                }
-                if AV {
-                    let u_ab = va - vel[b];
-                    sum += momentum::artificial_viscosity(
-                        alpha_c_h, m_b, rho_a, rho[b], &r_ab, r2, eta2, &grad, &u_ab,
-                    );
-                }
-                if LANS {
-                    let (t, one) = lans::term(volume[b], &va, &ubar[b], &grad);
-                    lans_sum += t;
-                    grad_one += one;
-                }
-            });
+            nb.for_each_with(
+                a,
+                pos,
+                |r2| k.grad_factor_sq(r2),
+                |b, r_ab, r2, f| {
+                    // Every term below carries grad W: zero for a body-body pair.
+                    let keep = 1.0 - body_a * ((kind[b] == Kind::Body) as i32 as f64);
+                    let grad = r_ab * (keep * f);
+                    let m_b = mass[b];
+                    sum += momentum::pressure(m_b, pa_rho2, p_rho2[b], &grad);
+                    if VISCOUS {
+                        let u_ab = va - vel[b];
+                        sum += momentum::viscosity(
+                            mu, m_b, rho_a, rho[b], &r_ab, r2, eta2, &grad, &u_ab,
+                        );
+                    }
+                    if AV {
+                        let u_ab = va - vel[b];
+                        sum += momentum::artificial_viscosity(
+                            alpha_c_h, m_b, rho_a, rho[b], &r_ab, r2, eta2, &grad, &u_ab,
+                        );
+                    }
+                    if LANS {
+                        let (t, one) = lans::term(volume[b], &va, &ubar[b], &grad);
+                        lans_sum += t;
+                        grad_one += one;
+                    }
+                },
+            );
             if LANS {
                 sum += lans_sum - grad_one * (difference * lans::bracket(&va, &ubar[a]));
             }
