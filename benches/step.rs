@@ -16,6 +16,10 @@
 //! Group `threads`, at about 40k particles: `Simulation::step` on a rayon
 //! pool of one thread and of two; their ratio is the parallel speed-up.
 //!
+//! Group `skin`, at about 40k particles: `Simulation::step` with the list's
+//! skin at 0 (a rebuild every step), 0.1, 0.25 (the default) and 0.5 h: a
+//! wider skin means fewer rebuilds and more pairs per pass.
+//!
 //! The scene is the still-water block of `benches/common`, jittered by 5 %
 //! of dx: the water is not at rest, so the list is rebuilt from time to
 //! time as in a run. Cost per step over particle count shows the scaling.
@@ -83,6 +87,24 @@ fn step(c: &mut Criterion) {
         group.bench_function(BenchmarkId::new("splashdown", threads), |b| {
             b.iter(|| pool.install(|| black_box(sim.step(f64::INFINITY).expect("healthy"))))
         });
+    }
+    group.finish();
+
+    let mut group = c.benchmark_group("skin");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(4));
+    for skin_over_h in [0.0, 0.1, 0.25, 0.5] {
+        let mut sim = simulation(40_000);
+        sim.set_skin(skin_over_h * sim.pipeline.h);
+        group.throughput(Throughput::Elements(sim.particles.len() as u64));
+        group.bench_function(BenchmarkId::new("splashdown", skin_over_h), |b| {
+            b.iter(|| black_box(sim.step(f64::INFINITY).expect("healthy")))
+        });
+        eprintln!(
+            "skin {skin_over_h} h: {} list builds in {} steps",
+            sim.rebuilds, sim.steps
+        );
     }
     group.finish();
 }

@@ -169,8 +169,10 @@ impl Grid {
     }
 }
 
-/// Particles per rayon task when building the list.
-const LIST_CHUNK: usize = 512;
+/// Particles per block of the list (a power of two: a particle's block and
+/// its place in it are a shift and a mask).
+const BLOCK_BITS: u32 = 9;
+const BLOCK: usize = 1 << BLOCK_BITS;
 
 /// A Verlet neighbour list: for every particle a, the particles that were
 /// within `radius` (the kernel support plus a skin) of it when the list was
@@ -182,16 +184,23 @@ const LIST_CHUNK: usize = 512;
 /// keeps that count (`Simulation::step`) and rebuilds in time. Pairs in the
 /// skin are summed too: every pair term carries the kernel or its gradient,
 /// which vanish beyond the support, so the passes need no distance test.
-/// Storage is compressed rows: the neighbours of a are
-/// `index[start[a]..start[a + 1]]`.
+/// Storage is compressed rows in blocks of `BLOCK` particles, each block
+/// built by one task and kept as it was built (no copy into one array).
 #[derive(Clone, Debug, Default)]
 pub struct Neighbours {
     /// The cell grid of the build (cells of size `radius`), for point queries.
     pub grid: Grid,
-    start: Vec<u32>,
-    index: Vec<u32>,
+    blocks: Vec<Block>,
     /// Support plus skin (m).
     radius: f64,
+}
+
+/// The rows of `BLOCK` consecutive particles: the neighbours of the i-th
+/// are `index[start[i]..start[i + 1]]`.
+#[derive(Clone, Debug, Default)]
+struct Block {
+    start: Vec<u32>,
+    index: Vec<u32>,
 }
 
 impl Neighbours {
@@ -211,41 +220,39 @@ impl Neighbours {
         let radius = grid.radius();
         let radius2 = radius * radius;
         let n = pos.len();
-        // Each task lists a run of particles; the runs are joined in order,
-        // so the list does not depend on the thread count.
-        let parts: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(LIST_CHUNK))
+        // Each task lists one block, in index order: the list does not
+        // depend on the thread count.
+        let blocks: Vec<Block> = (0..n.div_ceil(BLOCK))
             .into_par_iter()
-            .map(|chunk| {
-                let run = chunk * LIST_CHUNK..((chunk + 1) * LIST_CHUNK).min(n);
-                let mut counts = Vec::with_capacity(run.len());
+            .map(|blk| {
+                let run = blk * BLOCK..((blk + 1) * BLOCK).min(n);
+                let mut start = Vec::with_capacity(run.len() + 1);
                 let mut index = Vec::with_capacity(run.len() * 48);
+                start.push(0u32);
                 for a in run {
-                    let before = index.len();
-                    grid.for_each_neighbour(a, pos, radius2, |b, _, _| index.push(b as u32));
-                    counts.push((index.len() - before) as u32);
+                    // Every candidate is written; only those within the
+                    // radius advance the count (no unpredictable branch).
+                    let xa = pos[a];
+                    let ranges = grid.candidates(a);
+                    let base = index.len();
+                    index.resize(base + ranges.iter().map(|r| r.len()).sum::<usize>(), 0);
+                    let mut kept = base;
+                    for range in ranges {
+                        for b in range {
+                            index[kept] = b as u32;
+                            kept += ((xa - pos[b]).norm_squared() < radius2) as usize;
+                        }
+                    }
+                    index.truncate(kept);
+                    start.push(kept as u32);
                 }
-                (counts, index)
+                index.shrink_to_fit();
+                Block { start, index }
             })
             .collect();
-        let total: usize = parts.iter().map(|p| p.1.len()).sum();
-        assert!(
-            total < u32::MAX as usize,
-            "neighbour list too long for 32-bit offsets"
-        );
-        let mut start = Vec::with_capacity(n + 1);
-        let mut index = Vec::with_capacity(total);
-        start.push(0u32);
-        for (counts, part) in parts {
-            for c in counts {
-                let last = *start.last().unwrap_or(&0);
-                start.push(last + c);
-            }
-            index.extend_from_slice(&part);
-        }
         Neighbours {
             grid,
-            start,
-            index,
+            blocks,
             radius,
         }
     }
@@ -257,7 +264,7 @@ impl Neighbours {
 
     /// Number of particles listed.
     pub fn len(&self) -> usize {
-        self.start.len().saturating_sub(1)
+        self.blocks.iter().map(|b| b.start.len() - 1).sum()
     }
 
     pub fn is_empty(&self) -> bool {
@@ -266,18 +273,23 @@ impl Neighbours {
 
     /// Total number of (ordered) pairs held, self pairs included.
     pub fn pairs(&self) -> usize {
-        self.index.len()
+        self.blocks.iter().map(|b| b.index.len()).sum()
     }
 
     /// Bytes held by the list and its grid.
     pub fn bytes(&self) -> usize {
-        4 * (self.start.capacity() + self.index.capacity()) + self.grid.bytes()
+        let rows: usize = (self.blocks.iter())
+            .map(|b| b.start.capacity() + b.index.capacity())
+            .sum();
+        4 * rows + self.grid.bytes()
     }
 
     /// The neighbours of particle a (indices into the sorted arrays).
     #[inline(always)]
     pub fn of(&self, a: usize) -> &[u32] {
-        &self.index[self.start[a] as usize..self.start[a + 1] as usize]
+        let block = &self.blocks[a >> BLOCK_BITS];
+        let i = a & (BLOCK - 1);
+        &block.index[block.start[i] as usize..block.start[i + 1] as usize]
     }
 
     /// Calls `f(b, r_ab, r2)` for every listed neighbour b of a (a itself

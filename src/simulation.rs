@@ -115,7 +115,7 @@ impl Simulation {
             particles,
             bodies,
             neighbours: Neighbours::default(),
-            skin: SKIN_OVER_H * scene.h(),
+            skin: scene.run.skin_over_h * scene.h(),
             list_skin: 0.0,
             moved: 0.0,
             rebuilds: 0,

@@ -542,3 +542,43 @@ fn zero_threads_is_refused_on_every_job() {
         );
     }
 }
+
+/// `neighbour_skin` outside [0, 2] is refused at its line; zero rebuilds
+/// the list at every step, and the default lets it last for several, with
+/// the same steps taken and the same particles.
+#[test]
+fn neighbour_skin_is_checked_and_sets_how_often_the_list_is_built() {
+    let line = BASE.len() + 1;
+    let s = write_scene(&scene_with(line, "neighbour_skin(-0.1);"));
+    assert_error_at(
+        &check(&s.path, &[]),
+        &s.path,
+        line,
+        &["neighbour_skin", "[0, 2]"],
+    );
+    let summary = |text: &str| {
+        let s = write_scene(&scene_with(line, text));
+        let dir = s.dir.path().join("out");
+        let out = run(&s, &dir, &["--set", "t_end=0.05"]);
+        assert!(out.status.success(), "{}", stderr(&out));
+        let json = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+        serde_json::from_str::<serde_json::Value>(&json).unwrap()
+    };
+    let every = summary("neighbour_skin(0);");
+    let default = summary("");
+    let (steps, builds) = (
+        every["steps"].as_u64().unwrap(),
+        every["neighbour_builds"].as_u64().unwrap(),
+    );
+    assert_eq!(
+        builds,
+        steps + 1,
+        "skin 0: one build at the start and one per step"
+    );
+    assert_eq!(default["steps"], every["steps"]);
+    assert!(
+        default["neighbour_builds"].as_u64().unwrap() * 2 < builds,
+        "the default skin lasts: {} builds in {steps} steps",
+        default["neighbour_builds"]
+    );
+}

@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 /// Every function the scene language registers (for suggestions and docs).
-pub const FUNCTIONS: [&str; 33] = [
+pub const FUNCTIONS: [&str; 34] = [
     "param",
     "spacing",
     "kernel",
@@ -39,6 +39,7 @@ pub const FUNCTIONS: [&str; 33] = [
     "time_origin",
     "output_every",
     "cfl",
+    "neighbour_skin",
     "snapshots",
     "probe",
     "pressure_probe",
@@ -131,6 +132,7 @@ struct Builder {
     t_end: Option<f64>,
     output_every: Option<f64>,
     cfl: Option<f64>,
+    skin_over_h: Option<f64>,
     snapshots: Vec<f64>,
     probes: Vec<Probe>,
     comparisons: Vec<Comparison>,
@@ -471,6 +473,21 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
         b.output_every = Some(v)
     });
     register_positive(engine, b, "cfl", "number", |b, v, _| b.cfl = Some(v));
+    let s = b.clone();
+    engine.register_fn(
+        "neighbour_skin",
+        move |ctx: NativeCallContext, v: Dynamic| -> RhaiResult<()> {
+            let v = num(&ctx, &v, "neighbour_skin", "fraction")?;
+            if !(0.0..=2.0).contains(&v) {
+                return fail(
+                    &ctx,
+                    format!("neighbour_skin(): the skin in smoothing lengths must be in [0, 2], got {v}{HINT}0.25 (the default) rebuilds the list every few steps; 0 rebuilds it every step"),
+                );
+            }
+            with(&s, |b| b.skin_over_h = Some(v));
+            Ok(())
+        },
+    );
     let s = b.clone();
     engine.register_fn(
         "snapshots",
@@ -1366,6 +1383,7 @@ fn finish(b: Builder, path: &Path) -> Result<Scene, InputError> {
             t_end,
             output_every: b.output_every.unwrap_or(duration / 200.0),
             cfl: b.cfl.unwrap_or(0.2),
+            skin_over_h: b.skin_over_h.unwrap_or(crate::simulation::SKIN_OVER_H),
             snapshots: b.snapshots,
         },
         probes: b.probes,

@@ -151,6 +151,9 @@ pub struct RunControl {
     pub output_every: f64,
     /// Courant number of the time-step limits.
     pub cfl: f64,
+    /// The neighbour list's skin beyond the kernel support, in smoothing
+    /// lengths (`neighbour_skin`).
+    pub skin_over_h: f64,
     /// Reported times of particle snapshots (s).
     pub snapshots: Vec<f64>,
 }
