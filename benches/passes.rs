@@ -14,7 +14,7 @@
 //! - `integrate`: the leapfrog's kicks, drifts and density update of one
 //!   step (`integrator`), no neighbour sweep;
 //! - `body_reduction`: the force and torque sums of eqs. 19 and 20 over a
-//!   floating cylinder's particles (the scene with `body = true`).
+//!   submerged cylinder's particles (the scene with `body = true`).
 //!
 //! A LANS step runs `filter_lans` and a LANS momentum pass where an NS step
 //! runs `momentum_ns`. Throughput is in particles per second (one element =

@@ -10,8 +10,9 @@
 //!   health checks;
 //! - `naive`: the yardstick of `common::Naive` on the same particles, kernel
 //!   and h: a cell grid rebuilt every step and one fused gather pass testing
-//!   every candidate's distance and calling the C library's exp. The ratio
-//!   of the two, measured in the same run, is what the design buys.
+//!   every candidate's distance and calling the C library's exp, each
+//!   timed step from the same initial state. The ratio of the two,
+//!   measured in the same run, is what the design buys.
 //!
 //! Group `threads`, at about 40k particles: `Simulation::step` on a rayon
 //! pool of one thread and of two; their ratio is the parallel speed-up.
@@ -29,7 +30,7 @@
 mod common;
 
 use common::{report, setup, Naive};
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
 use splashdown::simulation::Simulation;
 use std::hint::black_box;
 use std::time::Duration;
@@ -64,11 +65,18 @@ fn step(c: &mut Criterion) {
             "step: {n} particles, {} steps taken, {} list builds",
             sim.steps, sim.rebuilds
         );
-        let (mut ps, _, pl) = setup(target, "gaussian");
+        // The naive update is forward Euler on the density-velocity
+        // exchange, which grows sound waves step after step: every timed
+        // step starts from the same state (the copy is not timed).
+        let (ps, _, pl) = setup(target, "gaussian");
         let mut naive = Naive::new(&pl);
         let dt = sim.dt;
         group.bench_function(BenchmarkId::new("naive", n), |b| {
-            b.iter(|| naive.step(black_box(&mut ps), dt))
+            b.iter_batched_ref(
+                || ps.clone(),
+                |ps| naive.step(black_box(ps), dt),
+                BatchSize::LargeInput,
+            )
         });
     }
     group.finish();

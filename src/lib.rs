@@ -11,11 +11,12 @@
 //!   hydrostatic balance, walls as three layers of dynamic boundary
 //!   particles ([`boundary`]), and rigid bodies as three layers of body
 //!   particles moving with the body ([`body`]);
-//! - every step ([`simulation`]) rebuilds the cell grid ([`neighbours`]),
-//!   runs the passes of the [`pipeline`] (equation of state, continuity and
-//!   momentum from [`physics`], with a kernel from [`kernel`]), integrates
-//!   with the leapfrog ([`integrator`]), moves the bodies by the force and
-//!   torque their particles receive, and checks the run's [`health`];
+//! - every step ([`simulation`]) keeps the neighbour list ([`neighbours`])
+//!   valid, rebuilding it when its skin is used up, runs the passes of the
+//!   [`pipeline`] (equation of state, continuity and momentum from
+//!   [`physics`], with a kernel from [`kernel`]), integrates with the
+//!   leapfrog ([`integrator`]), moves the bodies by the force and torque
+//!   their particles receive, and checks the run's [`health`];
 //! - at output instants [`probe`] samples the series; at the end the
 //!   [`run`] job compares with the [`reference`] data and writes the
 //!   [`output`]s: `series.csv`, `summary.json`, plots and snapshots.

@@ -7,6 +7,15 @@
 //! that order to storage. Cells are numbered row by row, so the three cells
 //! of one grid row around a particle are one contiguous index range: a
 //! particle's candidates are three ranges.
+//!
+//! From the grid, `Neighbours` lists each particle's neighbours within the
+//! kernel support plus a skin, once every few steps (a Verlet list): the
+//! passes then walk a list of about pi (3.25 h)^2 / dx^2 entries with no
+//! distance test, instead of testing about 9 (3.25 h)^2 / dx^2 candidates
+//! with an unpredictable branch in every pass. Cells stay in row order:
+//! the three rows a particle reads span a few hundred kilobytes even at
+//! 640k particles, so no space-filling curve is needed for the caches
+//! (`benches/step.rs` shows the cost per particle flat from 10k to 640k).
 
 use crate::dim::Vector;
 use std::ops::Range;
@@ -191,6 +200,8 @@ pub struct Neighbours {
     /// The cell grid of the build (cells of size `radius`), for point queries.
     pub grid: Grid,
     blocks: Vec<Block>,
+    /// Number of particles listed.
+    n: usize,
     /// Support plus skin (m).
     radius: f64,
 }
@@ -209,27 +220,45 @@ impl Neighbours {
     /// order (new index `i` holds old particle `order[i]`), which the caller
     /// applies to any other per-particle array it keeps.
     pub fn build(ps: &mut crate::particles::Particles, radius: f64) -> (Neighbours, Vec<u32>) {
+        let mut list = Neighbours::default();
+        let order = list.rebuild(ps, radius);
+        (list, order)
+    }
+
+    /// As `build`, into this list: its storage is reused, so a run's
+    /// rebuilds allocate nothing once the list has grown to its size.
+    pub fn rebuild(&mut self, ps: &mut crate::particles::Particles, radius: f64) -> Vec<u32> {
         let (grid, order) = Grid::build(&ps.pos, radius);
         ps.permute(&order);
-        (Neighbours::on_sorted(grid, &ps.pos), order)
+        self.fill(grid, &ps.pos);
+        order
     }
 
     /// The list on positions already sorted by `grid`'s order.
     pub fn on_sorted(grid: Grid, pos: &[Vector]) -> Neighbours {
+        let mut list = Neighbours::default();
+        list.fill(grid, pos);
+        list
+    }
+
+    /// Lists every particle's neighbours within the grid's radius, on
+    /// positions sorted by the grid, into this list's blocks.
+    fn fill(&mut self, grid: Grid, pos: &[Vector]) {
         use rayon::prelude::*;
         let radius = grid.radius();
         let radius2 = radius * radius;
         let n = pos.len();
+        self.blocks.resize_with(n.div_ceil(BLOCK), Block::default);
         // Each task lists one block, in index order: the list does not
         // depend on the thread count.
-        let blocks: Vec<Block> = (0..n.div_ceil(BLOCK))
-            .into_par_iter()
-            .map(|blk| {
-                let run = blk * BLOCK..((blk + 1) * BLOCK).min(n);
-                let mut start = Vec::with_capacity(run.len() + 1);
-                let mut index = Vec::with_capacity(run.len() * 48);
+        self.blocks
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(blk, Block { start, index })| {
+                start.clear();
+                index.clear();
                 start.push(0u32);
-                for a in run {
+                for a in blk * BLOCK..((blk + 1) * BLOCK).min(n) {
                     // Every candidate is written; only those within the
                     // radius advance the count (no unpredictable branch).
                     let xa = pos[a];
@@ -246,15 +275,10 @@ impl Neighbours {
                     index.truncate(kept);
                     start.push(kept as u32);
                 }
-                index.shrink_to_fit();
-                Block { start, index }
-            })
-            .collect();
-        Neighbours {
-            grid,
-            blocks,
-            radius,
-        }
+            });
+        self.grid = grid;
+        self.n = n;
+        self.radius = radius;
     }
 
     /// The radius of the list: kernel support plus skin (m).
@@ -264,7 +288,7 @@ impl Neighbours {
 
     /// Number of particles listed.
     pub fn len(&self) -> usize {
-        self.blocks.iter().map(|b| b.start.len() - 1).sum()
+        self.n
     }
 
     pub fn is_empty(&self) -> bool {

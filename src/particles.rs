@@ -1,7 +1,7 @@
 //! Particle storage: structure of arrays, one `Vec` per field.
 //!
 //! Every field of particle `i` lives at index `i` of each array. The arrays
-//! are reordered by grid cell at every neighbour rebuild (see
+//! are reordered by grid cell at every neighbour list rebuild (see
 //! `neighbours`), so `id` keeps each particle's identity across reorders.
 
 use crate::dim::Vector;

@@ -288,7 +288,9 @@ fn continuity<K: Kernel, const DIFFUSION: bool>(
             nb.for_each_with(
                 a,
                 pos,
+                #[inline(always)]
                 |r2| k.grad_factor_sq(r2),
+                #[inline(always)]
                 |b, r_ab, r2, f| {
                     let grad = r_ab * f;
                     sum += continuity::density_rate(mass[b], &(va - vel[b]), &grad);
@@ -340,7 +342,9 @@ fn filter<K: Kernel, const XSPH: bool>(
             nb.for_each_with(
                 a,
                 pos,
+                #[inline(always)]
                 |r2| k.w_sq(r2),
+                #[inline(always)]
                 |b, _r_ab, _r2, w| {
                     let (su, sw) = lans::filter(volume[b], &vel[b], w);
                     sum += su;
@@ -403,7 +407,9 @@ fn momentum<K: Kernel, const VISCOUS: bool, const LANS: bool, const AV: bool>(
             nb.for_each_with(
                 a,
                 pos,
+                #[inline(always)]
                 |r2| k.grad_factor_sq(r2),
+                #[inline(always)]
                 |b, r_ab, r2, f| {
                     // Every term below carries grad W: zero for a body-body pair.
                     let keep = 1.0 - body_a * ((kind[b] == Kind::Body) as i32 as f64);

@@ -155,12 +155,11 @@ impl Simulation {
     fn rebuild(&mut self, skin: f64) {
         let t0 = Instant::now();
         let radius = self.pipeline.support() + skin;
-        let (list, order) = Neighbours::build(&mut self.particles, radius);
+        let order = self.neighbours.rebuild(&mut self.particles, radius);
         // (Empty before the first filter pass.)
         if self.pipeline.model.drift_correction() && !self.pipeline.drift_correction.is_empty() {
             crate::particles::reorder(&mut self.pipeline.drift_correction, &order);
         }
-        self.neighbours = list;
         self.list_skin = skin;
         self.moved = 0.0;
         self.rebuilds += 1;

@@ -35,9 +35,10 @@ sound_speed(10.0 * sqrt(2.0 * g * side));
 let jitter_fraction = param("jitter", 0.0);
 if jitter_fraction > 0.0 { jitter(jitter_fraction); }
 
-// A floating cylinder (the passes benchmark's body reduction).
+// A submerged cylinder touching the surface (the passes benchmark's body
+// reduction).
 if param("body", false) {
-    body(#{ shape: "circle", radius: 0.1 * side, x: 0.5 * side, y: side, density: 500.0 });
+    body(#{ shape: "circle", radius: 0.1 * side, x: 0.5 * side, y: 0.9 * side, density: 500.0 });
 }
 
 // The model: NS by default; the passes benchmark varies it.
@@ -170,9 +171,10 @@ pub fn report(bench: &str, ps: &Particles, list: &Neighbours, support: f64) {
 /// cells, testing each distance, with the Gaussian cut at 3h evaluated by
 /// the C library's exp; the continuity and momentum sums of eqs. 6 and 7
 /// (pressure, Morris viscosity, gravity) in that one pass; then a
-/// symplectic Euler update. Same particles, kernel, h and constants as the
-/// pipeline; not the project's integrator (one evaluation per step instead
-/// of two), so it is the loop to beat, not a reference for results.
+/// explicit Euler update (one evaluation per step, where the project's
+/// leapfrog needs two; explicit Euler grows sound waves, so it is timed from
+/// a fresh state each step). Same particles, kernel, h and constants as the
+/// pipeline: it is the loop to beat, not a reference for results.
 pub struct Naive {
     pub h: f64,
     pub rho0: f64,
