@@ -275,6 +275,12 @@ impl Neighbours {
                     index.truncate(kept);
                     start.push(kept as u32);
                 }
+                // Growth doubles the capacity; give back what the list
+                // does not use (in place), keeping a margin for the next
+                // build.
+                if index.capacity() > index.len() + index.len() / 4 {
+                    index.shrink_to(index.len() + index.len() / 8);
+                }
             });
         self.grid = grid;
         self.n = n;

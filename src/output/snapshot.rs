@@ -17,25 +17,33 @@ pub fn write(dir: &Path, scene: &Scene, sim: &Simulation) -> Result<Vec<PathBuf>
     let png_path = dir.join(format!("{stem}.png"));
     let ps = &sim.particles;
 
-    let mut out = String::from("id,kind,x,y,vx,vy,rho,p\n");
-    let mut order: Vec<usize> = (0..ps.len()).collect();
-    order.sort_by_key(|&i| ps.id[i]);
-    for &i in &order {
-        out.push_str(&format!(
-            "{},{},{:e},{:e},{:e},{:e},{:e},{:e}\n",
-            ps.id[i],
-            ps.kind[i].name(),
-            ps.pos[i].x,
-            ps.pos[i].y,
-            ps.vel[i].x,
-            ps.vel[i].y,
-            ps.rho[i],
-            ps.p[i]
-        ));
-    }
-    let mut file = std::fs::File::create(&csv_path).map_err(|e| Error::io(&csv_path, e))?;
-    file.write_all(out.as_bytes())
-        .map_err(|e| Error::io(&csv_path, e))?;
+    // Streamed to the file row by row: a snapshot of 640k particles would
+    // otherwise hold ~100 MB of text in memory.
+    let file = std::fs::File::create(&csv_path).map_err(|e| Error::io(&csv_path, e))?;
+    let mut out = std::io::BufWriter::new(file);
+    let mut order: Vec<u32> = (0..ps.len() as u32).collect();
+    order.sort_by_key(|&i| ps.id[i as usize]);
+    let write_rows = |out: &mut std::io::BufWriter<std::fs::File>| -> std::io::Result<()> {
+        writeln!(out, "id,kind,x,y,vx,vy,rho,p")?;
+        for &i in &order {
+            let i = i as usize;
+            writeln!(
+                out,
+                "{},{},{:e},{:e},{:e},{:e},{:e},{:e}",
+                ps.id[i],
+                ps.kind[i].name(),
+                ps.pos[i].x,
+                ps.pos[i].y,
+                ps.vel[i].x,
+                ps.vel[i].y,
+                ps.rho[i],
+                ps.p[i]
+            )?;
+        }
+        out.flush()
+    };
+    write_rows(&mut out).map_err(|e| Error::io(&csv_path, e))?;
+    drop(out);
 
     let mut coloured = Vec::new();
     let mut grey = Vec::new();
