@@ -124,29 +124,6 @@ impl Grid {
         [row(-1), row(0), row(1)]
     }
 
-    /// Calls `f(b, r_ab, r2)` for every neighbour b of sorted particle `a`
-    /// closer than `radius2` = radius^2 (a itself included, at r = 0), in
-    /// the grid's fixed order. `pos` are the sorted positions.
-    #[inline(always)]
-    pub fn for_each_neighbour(
-        &self,
-        a: usize,
-        pos: &[Vector],
-        radius2: f64,
-        mut f: impl FnMut(usize, Vector, f64),
-    ) {
-        let xa = pos[a];
-        for range in self.candidates(a) {
-            for b in range {
-                let r_ab = xa - pos[b];
-                let r2 = r_ab.norm_squared();
-                if r2 < radius2 {
-                    f(b, r_ab, r2);
-                }
-            }
-        }
-    }
-
     /// The candidates of an arbitrary point (for probes).
     pub fn candidates_of_point(&self, x: &Vector) -> [Range<usize>; 3] {
         let fx = ((x.x - self.origin.x) * self.inv_cell).floor();
