@@ -135,24 +135,14 @@ fn scan_run(ps: &Particles, rho0: f64, run: std::ops::Range<usize>) -> Scan {
 
 /// The first moving particle outside the box [x0, y0, x1, y1].
 pub fn first_escaped(ps: &Particles, domain: &[f64; 4]) -> Option<usize> {
-    let n = ps.len();
-    (0..n.div_ceil(CHUNK))
+    (0..ps.len())
         .into_par_iter()
-        .map(|c| {
-            let run = c * CHUNK..((c + 1) * CHUNK).min(n);
-            let mut first = usize::MAX;
-            for i in run.rev() {
-                let x = ps.pos[i];
-                let inside =
-                    x.x >= domain[0] && x.x <= domain[2] && x.y >= domain[1] && x.y <= domain[3];
-                if !inside && ps.kind[i] != Kind::Wall {
-                    first = i;
-                }
-            }
-            first
+        .with_min_len(CHUNK)
+        .find_first(|&i| {
+            let x = ps.pos[i];
+            ps.kind[i] != Kind::Wall
+                && !(x.x >= domain[0] && x.x <= domain[2] && x.y >= domain[1] && x.y <= domain[3])
         })
-        .min()
-        .filter(|&i| i != usize::MAX)
 }
 
 /// How far (m) `x` is beyond the tank faces [x0, y0, x1] (left wall,
@@ -167,30 +157,6 @@ pub fn first_through_wall(ps: &Particles, faces: &[f64; 3], depth: f64) -> Optio
         .into_par_iter()
         .with_min_len(1024)
         .find_first(|&i| ps.kind[i] != Kind::Wall && beyond_walls(&ps.pos[i], faces) > depth)
-}
-
-/// max |rho/rho0 - 1| over fluid particles, and the particle where it is
-/// (lowest index among equal maxima).
-pub fn max_density_deviation(ps: &Particles, rho0: f64) -> (f64, Option<usize>) {
-    (0..ps.len())
-        .into_par_iter()
-        .with_min_len(1024)
-        .filter(|&i| ps.kind[i] == Kind::Fluid)
-        .map(|i| ((ps.rho[i] / rho0 - 1.0).abs(), Some(i)))
-        .reduce(
-            || (0.0, None),
-            |a, b| match (a.1, b.1) {
-                (None, _) => b,
-                (_, None) => a,
-                (Some(ia), Some(ib)) => {
-                    if b.0 > a.0 || (b.0 == a.0 && ib < ia) {
-                        b
-                    } else {
-                        a
-                    }
-                }
-            },
-        )
 }
 
 /// A particle's description for a diagnosis.

@@ -416,14 +416,13 @@ fn momentum<K: Kernel, const VISCOUS: bool, const LANS: bool, const AV: bool>(
                     let grad = r_ab * (keep * f);
                     let m_b = mass[b];
                     sum += momentum::pressure(m_b, pa_rho2, p_rho2[b], &grad);
+                    let u_ab = va - vel[b];
                     if VISCOUS {
-                        let u_ab = va - vel[b];
                         sum += momentum::viscosity(
                             mu, m_b, rho_a, rho[b], &r_ab, r2, eta2, &grad, &u_ab,
                         );
                     }
                     if AV {
-                        let u_ab = va - vel[b];
                         sum += momentum::artificial_viscosity(
                             alpha_c_h, m_b, rho_a, rho[b], &r_ab, r2, eta2, &grad, &u_ab,
                         );

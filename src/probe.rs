@@ -10,7 +10,7 @@ use crate::simulation::Simulation;
 pub fn sample(scene: &Scene, sim: &Simulation) -> Vec<f64> {
     let ps = &sim.particles;
     let t = scene.run.time_origin + sim.t;
-    let (dev, _) = crate::health::max_density_deviation(ps, scene.fluid.rho0);
+    let dev = crate::health::scan(ps, scene.fluid.rho0).density_deviation;
     let e = sim.energy();
     let mut row = vec![
         t,
