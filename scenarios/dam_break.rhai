@@ -24,6 +24,7 @@ fluid_block(0.0, 0.0, a, 2.0 * a);          // hydrostatic below its top
 
 run_until(t_end);
 output_every(param("output_every", 0.0025));
+vtk_every(param("vtk_every", 0.02));         // ParaView frames (frames.pvd), s
 cfl(param("cfl", 0.2));
 snapshots([0.0, 0.1, 0.2]);
 

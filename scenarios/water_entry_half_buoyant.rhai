@@ -60,6 +60,7 @@ body(#{
 time_origin(t0);
 run_until(t_end);
 output_every(param("output_every", 0.0025));
+vtk_every(param("vtk_every", 0.025));          // ParaView frames (frames.pvd), s
 cfl(param("cfl", 0.2));
 snapshots([0.35, 0.40, 0.50]);
 

@@ -285,6 +285,34 @@ impl Body {
         self.omega = self.omega_half + alpha * (0.5 * dt);
     }
 
+    /// Writes the body's moving state into a checkpoint (its shape, mass
+    /// and motion come from the scene).
+    pub fn save(&self, e: &mut crate::checkpoint::Encoder) {
+        e.vector(&self.centre);
+        e.f64(self.angle);
+        e.vector(&self.initial_centre);
+        e.vector(&self.vel);
+        e.f64(self.omega);
+        e.vector(&self.vel_half);
+        e.f64(self.omega_half);
+        e.vector(&self.force);
+        e.f64(self.torque);
+    }
+
+    /// Reads back what `save` wrote.
+    pub fn restore(&mut self, d: &mut crate::checkpoint::Decoder) -> Result<(), String> {
+        self.centre = d.vector()?;
+        self.angle = d.f64()?;
+        self.initial_centre = d.vector()?;
+        self.vel = d.vector()?;
+        self.omega = d.f64()?;
+        self.vel_half = d.vector()?;
+        self.omega_half = d.f64()?;
+        self.force = d.vector()?;
+        self.torque = d.f64()?;
+        Ok(())
+    }
+
     /// Drift: centre and orientation by tau at the half-step velocities.
     pub fn drift(&mut self, tau: f64) {
         self.centre += self.vel_half * tau;

@@ -115,6 +115,9 @@ pub fn second_kick(ps: &mut Particles, dt: f64) {
         });
 }
 
+/// The names of the time-step limits, as `StepLimits::limit` reports them.
+pub const LIMIT_NAMES: [&str; 3] = ["acoustic", "force", "viscous"];
+
 /// The constants of the time-step limits.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepLimits {
@@ -138,6 +141,7 @@ impl StepLimits {
     /// acoustic cfl h / (c + |u|max), force cfl sqrt(h / |a|max), viscous
     /// cfl h^2 / (2 nu).
     pub fn limit(&self, u_max: f64, a_max: f64) -> (f64, &'static str) {
+        let [acoustic_name, force_name, viscous_name] = LIMIT_NAMES;
         let acoustic = self.cfl * self.h / (self.c + u_max);
         let force = if a_max > 0.0 {
             self.cfl * (self.h / a_max).sqrt()
@@ -150,11 +154,11 @@ impl StepLimits {
             f64::INFINITY
         };
         if acoustic <= force && acoustic <= visc {
-            (acoustic, "acoustic")
+            (acoustic, acoustic_name)
         } else if force <= visc {
-            (force, "force")
+            (force, force_name)
         } else {
-            (visc, "viscous")
+            (visc, viscous_name)
         }
     }
 }

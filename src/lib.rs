@@ -32,6 +32,7 @@
 
 pub mod body;
 pub mod boundary;
+pub mod checkpoint;
 pub mod dim;
 pub mod energy;
 pub mod error;

@@ -7,6 +7,7 @@ use splashdown::run::{self, RunOptions};
 use splashdown::scene::{self, params::parse_overrides};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 #[derive(Parser)]
 #[command(
@@ -37,6 +38,14 @@ enum Command {
         /// No progress bar and no closing report.
         #[arg(long)]
         quiet: bool,
+        /// Write a restart checkpoint every SECONDS of simulated time (into
+        /// DIR/checkpoints/; overrides the scene's checkpoint_every).
+        #[arg(long, value_name = "SECONDS", value_parser = positive_seconds)]
+        checkpoint_every: Option<f64>,
+        /// Continue the run in DIR from its newest checkpoint (same scene,
+        /// same --set values); the outputs go on in DIR.
+        #[arg(long, value_name = "DIR")]
+        resume: Option<PathBuf>,
     },
     /// Redraw the plots of a run's, a sweep's or a stability folder in
     /// place; or, given several run folders of one scene (e.g. NS and LANS),
@@ -94,8 +103,37 @@ fn threads_parser() -> clap::builder::RangedU64ValueParser<usize> {
     clap::builder::RangedU64ValueParser::<usize>::new().range(1..)
 }
 
+/// `--checkpoint-every SECONDS`: a positive, finite number.
+fn positive_seconds(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v > 0.0 && v.is_finite() => Ok(v),
+        _ => Err(format!(
+            "`{s}` is not a positive number of seconds (e.g. 0.05)"
+        )),
+    }
+}
+
 const EXIT_INPUT: u8 = 2;
 const EXIT_UNSTABLE: u8 = 3;
+/// Stopped by Ctrl-C (128 + SIGINT, as shells report it).
+const EXIT_INTERRUPTED: u8 = 130;
+
+/// Set by the first Ctrl-C: the run stops after its current step.
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// The first Ctrl-C asks the run to stop cleanly; a second one quits at
+/// once (every checkpoint on disk is complete: they are renamed into place).
+fn on_ctrl_c() {
+    let handler = || {
+        if STOP.swap(true, Ordering::SeqCst) {
+            std::process::exit(EXIT_INTERRUPTED as i32);
+        }
+        eprintln!("\nCtrl-C: stopping after this step and writing a checkpoint (Ctrl-C again quits at once)");
+    };
+    if let Err(e) = ctrlc::set_handler(handler) {
+        eprintln!("warning: Ctrl-C will not stop the run cleanly: {e}");
+    }
+}
 
 fn load(path: &Path, set: &[String]) -> Result<splashdown::Scene, InputError> {
     let overrides = parse_overrides(set).map_err(|msg| InputError::new(path, msg))?;
@@ -236,18 +274,42 @@ fn main() -> ExitCode {
             set,
             threads,
             quiet,
+            checkpoint_every,
+            resume,
         } => {
             let s = match load(&scene, &set) {
                 Ok(s) => s,
                 Err(e) => return fail(e.into()),
             };
-            let out = out.unwrap_or_else(|| PathBuf::from("runs").join(&s.name));
+            let out = match (out, &resume) {
+                (Some(o), Some(r)) if o != *r => {
+                    return fail(
+                        InputError::new(
+                            &scene,
+                            format!(
+                                "--out {} and --resume {} name different folders",
+                                o.display(),
+                                r.display()
+                            ),
+                        )
+                        .hint("a resumed run goes on in the folder it resumes; drop --out")
+                        .into(),
+                    )
+                }
+                (_, Some(r)) => r.clone(),
+                (Some(o), None) => o,
+                (None, None) => PathBuf::from("runs").join(&s.name),
+            };
             for w in s.warnings() {
                 eprintln!("{}: warning: {w}", scene.display());
             }
+            on_ctrl_c();
             let opts = RunOptions {
                 out: out.clone(),
                 progress: !quiet,
+                checkpoint_every,
+                resume: resume.is_some(),
+                stop: Some(&STOP),
             };
             match splashdown::with_threads(threads, || run::run(&s, &opts)) {
                 Ok(outcome) => {
@@ -264,7 +326,7 @@ fn main() -> ExitCode {
                         );
                     }
                     if let Some(reason) = &sum.reason {
-                        eprintln!("unstable: {reason}");
+                        eprintln!("{}: {reason}", sum.status);
                     }
                     if !quiet {
                         for e in &sum.errors {
@@ -274,7 +336,9 @@ fn main() -> ExitCode {
                             );
                         }
                     }
-                    if outcome.healthy {
+                    if outcome.interrupted {
+                        ExitCode::from(EXIT_INTERRUPTED)
+                    } else if outcome.healthy {
                         ExitCode::SUCCESS
                     } else {
                         ExitCode::from(EXIT_UNSTABLE)

@@ -122,6 +122,58 @@ impl Particles {
     }
 }
 
+impl Particles {
+    /// Writes every array, in storage order, into a checkpoint.
+    pub fn save(&self, e: &mut crate::checkpoint::Encoder) {
+        e.vectors(&self.pos);
+        e.vectors(&self.vel);
+        e.f64s(&self.rho);
+        e.f64s(&self.p);
+        e.f64s(&self.mass);
+        e.u8s(&self.kind.iter().map(|k| *k as u8).collect::<Vec<u8>>());
+        e.u32s(&self.id);
+        e.u32s(&self.body);
+        e.vectors(&self.local);
+        e.vectors(&self.acc);
+        e.f64s(&self.drho);
+        e.vectors(&self.vel_half);
+    }
+
+    /// Reads the arrays `save` wrote; `n` is the particle count expected.
+    pub fn restore(d: &mut crate::checkpoint::Decoder, n: usize) -> Result<Particles, String> {
+        let n = Some(n);
+        let pos = d.vectors(n)?;
+        let vel = d.vectors(n)?;
+        let rho = d.f64s(n)?;
+        let p = d.f64s(n)?;
+        let mass = d.f64s(n)?;
+        let kind = d
+            .u8s(n)?
+            .into_iter()
+            .map(|k| match k {
+                0 => Ok(Kind::Fluid),
+                1 => Ok(Kind::Wall),
+                2 => Ok(Kind::Body),
+                _ => Err(format!("unknown particle kind {k}")),
+            })
+            .collect::<Result<Vec<Kind>, String>>()?;
+        Ok(Particles {
+            pos,
+            vel,
+            rho,
+            p,
+            mass,
+            kind,
+            id: d.u32s(n)?,
+            body: d.u32s(n)?,
+            local: d.vectors(n)?,
+            acc: d.vectors(n)?,
+            drho: d.f64s(n)?,
+            vel_half: d.vectors(n)?,
+        })
+    }
+}
+
 /// Reorders a per-particle array so that new index `i` holds old entry `order[i]`.
 pub fn reorder<T: Copy>(v: &mut Vec<T>, order: &[u32]) {
     let sorted: Vec<T> = order.iter().map(|&i| v[i as usize]).collect();

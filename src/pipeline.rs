@@ -222,6 +222,24 @@ impl Pipeline {
     }
 
     /// V_b = m_b / rho_b of every particle at the current densities.
+    /// Writes the per-particle arrays the passes carry from one step to
+    /// the next into a checkpoint.
+    pub fn save(&self, e: &mut crate::checkpoint::Encoder) {
+        e.f64s(&self.p_rho2);
+        e.f64s(&self.volume);
+        e.vectors(&self.ubar);
+        e.vectors(&self.drift_correction);
+    }
+
+    /// Reads back what `save` wrote.
+    pub fn restore(&mut self, d: &mut crate::checkpoint::Decoder) -> Result<(), String> {
+        self.p_rho2 = d.f64s(None)?;
+        self.volume = d.f64s(None)?;
+        self.ubar = d.vectors(None)?;
+        self.drift_correction = d.vectors(None)?;
+        Ok(())
+    }
+
     fn refresh_volume(&mut self, ps: &Particles) {
         self.volume.resize(ps.len(), 0.0);
         self.volume

@@ -1,14 +1,16 @@
 //! The `run` and `check` jobs: a scene through the whole flow, from setup
 //! to the summary (interface.md, "Output of run").
 
-use crate::error::Error;
+use crate::checkpoint::{self, Decoder, Encoder};
+use crate::error::{Error, InputError};
 use crate::output::summary::{Counts, ErrorEntry, Summary, TimeSplit};
-use crate::output::{plot, series::SeriesWriter, snapshot};
+use crate::output::{plot, series::SeriesWriter, snapshot, vtk};
 use crate::probe;
 use crate::reference::Reference;
 use crate::scene::Scene;
 use crate::simulation::Simulation;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// How a run is carried out.
@@ -18,6 +20,14 @@ pub struct RunOptions {
     pub out: PathBuf,
     /// Draw a progress bar (on a terminal only).
     pub progress: bool,
+    /// Interval (s of simulated time) between checkpoints; overrides the
+    /// scene's `checkpoint_every`.
+    pub checkpoint_every: Option<f64>,
+    /// Continue from the newest checkpoint in `out`.
+    pub resume: bool,
+    /// When this becomes true (Ctrl-C), the run stops after the step in
+    /// progress: every output flushed, a final checkpoint written.
+    pub stop: Option<&'static AtomicBool>,
 }
 
 /// How a run ended.
@@ -25,23 +35,204 @@ pub struct RunOptions {
 pub struct Outcome {
     pub summary: Summary,
     pub healthy: bool,
+    /// Stopped by `RunOptions::stop` before its end (resumable).
+    pub interrupted: bool,
     /// What `series.csv` holds: its columns and rows.
     pub columns: Vec<String>,
     pub rows: Vec<Vec<f64>>,
 }
 
-/// Runs a scene to its end or until it goes unstable, writing every output
-/// as it goes. An unstable run keeps what it wrote and still writes its
-/// summary and plots; only an output failure is an `Err`.
-pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
-    let wall = Instant::now();
-    let dir = &opts.out;
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let mut series = SeriesWriter::create(&dir.join("series.csv"), scene.series_columns())?;
-    let mut outputs = vec!["series.csv".to_string()];
-    let mut output_time = Duration::ZERO;
+/// Where a run is in its schedule of outputs: with the simulation, what a
+/// checkpoint holds.
+#[derive(Default)]
+struct Schedule {
+    /// The next output instant, as a multiple of `output_every`.
+    next_output: u64,
+    /// The next snapshot, as an index into the sorted snapshot times.
+    next_snapshot: u64,
+    /// The next VTK frame, as a multiple of `vtk_every`.
+    next_frame: u64,
+    /// The next checkpoint, as a multiple of the checkpoint interval.
+    next_checkpoint: u64,
+    /// The frames written: reported time and file (relative to the run folder).
+    frames: Vec<(f64, String)>,
+    /// The step of the last frame (a snapshot and an output instant can
+    /// fall on one step; it gets one frame).
+    last_frame_step: Option<u64>,
+    /// Every file written, in order.
+    outputs: Vec<String>,
+    output_time: Duration,
+    /// Wall time of the sessions before this one (a resumed run).
+    wall_before: Duration,
+    checkpoints: u64,
+}
 
-    let mut sim = match Simulation::new(scene) {
+impl Schedule {
+    fn save(&self, e: &mut Encoder) {
+        for v in [
+            self.next_output,
+            self.next_snapshot,
+            self.next_frame,
+            self.next_checkpoint,
+        ] {
+            e.u64(v);
+        }
+        e.u64(self.frames.len() as u64);
+        for (t, f) in &self.frames {
+            e.f64(*t);
+            e.str(f);
+        }
+        e.u64(self.last_frame_step.map_or(u64::MAX, |s| s));
+        e.u64(self.outputs.len() as u64);
+        for o in &self.outputs {
+            e.str(o);
+        }
+        e.u64(self.output_time.as_nanos() as u64);
+        e.u64(self.wall_before.as_nanos() as u64);
+        e.u64(self.checkpoints);
+    }
+
+    fn restore(d: &mut Decoder) -> Result<Schedule, String> {
+        let mut s = Schedule {
+            next_output: d.u64()?,
+            next_snapshot: d.u64()?,
+            next_frame: d.u64()?,
+            next_checkpoint: d.u64()?,
+            ..Schedule::default()
+        };
+        for _ in 0..d.u64()? {
+            s.frames.push((d.f64()?, d.str()?));
+        }
+        s.last_frame_step = Some(d.u64()?).filter(|&v| v != u64::MAX);
+        for _ in 0..d.u64()? {
+            s.outputs.push(d.str()?);
+        }
+        s.output_time = Duration::from_nanos(d.u64()?);
+        s.wall_before = Duration::from_nanos(d.u64()?);
+        s.checkpoints = d.u64()?;
+        Ok(s)
+    }
+}
+
+/// What a run writes as it goes: the series, snapshots, VTK frames and
+/// checkpoints.
+struct Writer<'a> {
+    scene: &'a Scene,
+    dir: &'a Path,
+    series: SeriesWriter,
+    schedule: Schedule,
+    /// The snapshot times from the start of the simulation, sorted.
+    snapshots: Vec<f64>,
+    /// The checkpoint interval (s), if any.
+    checkpoint_every: Option<f64>,
+}
+
+impl Writer<'_> {
+    /// A row of `series.csv`, and a VTK frame if one is due.
+    fn record(&mut self, sim: &Simulation) -> Result<(), Error> {
+        let t0 = Instant::now();
+        self.series.write(probe::sample(self.scene, sim))?;
+        self.schedule.output_time += t0.elapsed();
+        if let Some(every) = self.scene.run.vtk_every {
+            let s = &mut self.schedule;
+            if sim.t >= s.next_frame as f64 * every * (1.0 - 1e-12) {
+                while s.next_frame as f64 * every <= sim.t * (1.0 + 1e-12) {
+                    s.next_frame += 1;
+                }
+                self.frame(sim)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// A particle snapshot (CSV and PNG) and a VTK frame.
+    fn snapshot(&mut self, sim: &Simulation) -> Result<(), Error> {
+        let t0 = Instant::now();
+        for p in snapshot::write(self.dir, self.scene, sim)? {
+            self.schedule.outputs.push(file_name(&p));
+        }
+        self.schedule.output_time += t0.elapsed();
+        self.frame(sim)
+    }
+
+    /// A VTK frame of the current state, and the collection rewritten.
+    fn frame(&mut self, sim: &Simulation) -> Result<(), Error> {
+        let s = &mut self.schedule;
+        if s.last_frame_step == Some(sim.steps) {
+            return Ok(());
+        }
+        let t0 = Instant::now();
+        let t = self.scene.run.time_origin + sim.t;
+        let index = s.frames.len();
+        let title = format!("{} t = {t} s", self.scene.name);
+        vtk::write(self.dir, index, &title, &sim.particles)?;
+        s.frames.push((t, vtk::frame_name(index)));
+        vtk::write_collection(self.dir, &s.frames)?;
+        s.outputs.push(vtk::frame_name(index));
+        if index == 0 {
+            s.outputs.push(vtk::COLLECTION.into());
+        }
+        s.last_frame_step = Some(sim.steps);
+        s.output_time += t0.elapsed();
+        Ok(())
+    }
+
+    /// Writes a checkpoint if one is due (or `now`), after the last step.
+    fn checkpoint(&mut self, sim: &Simulation, wall: Duration, now: bool) -> Result<(), Error> {
+        let s = &mut self.schedule;
+        let due = self
+            .checkpoint_every
+            .filter(|every| sim.t >= s.next_checkpoint as f64 * every * (1.0 - 1e-12));
+        if let Some(every) = due {
+            while s.next_checkpoint as f64 * every <= sim.t * (1.0 + 1e-12) {
+                s.next_checkpoint += 1;
+            }
+        } else if !now {
+            return Ok(());
+        }
+        let t0 = Instant::now();
+        s.checkpoints += 1;
+        let mut e = Encoder::default();
+        e.u64(fingerprint(self.scene));
+        e.u64(self.series.bytes()?);
+        e.u64(self.series.rows.len() as u64);
+        let mut saved = Schedule {
+            frames: s.frames.clone(),
+            outputs: s.outputs.clone(),
+            wall_before: s.wall_before + wall,
+            ..*s
+        };
+        saved.output_time += t0.elapsed();
+        saved.save(&mut e);
+        sim.save(&mut e);
+        let folder = checkpoint::folder(self.dir);
+        e.write_atomically(&folder, &checkpoint::file_name(sim.steps))
+            .map_err(|err| Error::io(&folder, err))?;
+        checkpoint::prune(&folder);
+        s.output_time += t0.elapsed();
+        Ok(())
+    }
+}
+
+/// A hash of what makes a run's results: the scene as validated, without
+/// the settings that only choose when outputs are written.
+fn fingerprint(scene: &Scene) -> u64 {
+    let mut s = scene.clone();
+    s.run.checkpoint_every = None;
+    s.run.vtk_every = None;
+    checkpoint::fnv1a(format!("{s:?}").as_bytes())
+}
+
+/// The state a run starts from: fresh, or a checkpoint's.
+enum Start<'a> {
+    Ready(Box<Simulation>, Writer<'a>, Option<String>),
+    /// The initial state is unhealthy: the run ends before its first step.
+    Unhealthy(Outcome),
+}
+
+fn fresh<'a>(scene: &'a Scene, dir: &'a Path, every: Option<f64>) -> Result<Start<'a>, Error> {
+    let series = SeriesWriter::create(&dir.join("series.csv"), scene.series_columns())?;
+    let sim = match Simulation::new(scene) {
         Ok(sim) => sim,
         Err(unstable) => {
             let summary = Summary {
@@ -50,73 +241,183 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
                 ..blank_summary(scene)
             };
             summary.write(&dir.join("summary.json"))?;
-            return Ok(Outcome {
+            return Ok(Start::Unhealthy(Outcome {
                 summary,
                 healthy: false,
+                interrupted: false,
                 columns: series.columns,
                 rows: series.rows,
-            });
+            }));
         }
     };
-    let duration = scene.duration();
-    let every = scene.run.output_every;
-    let mut snapshots: Vec<f64> = scene
+    let mut w = Writer {
+        scene,
+        dir,
+        series,
+        schedule: Schedule {
+            next_output: 1,
+            next_checkpoint: 1,
+            outputs: vec!["series.csv".into()],
+            ..Schedule::default()
+        },
+        snapshots: snapshot_times(scene),
+        checkpoint_every: every,
+    };
+    w.record(&sim)?;
+    Ok(Start::Ready(Box::new(sim), w, None))
+}
+
+/// The run in the state of the newest readable checkpoint in `dir`.
+fn resume<'a>(scene: &'a Scene, dir: &'a Path, every: Option<f64>) -> Result<Start<'a>, Error> {
+    let folder = checkpoint::folder(dir);
+    let found = checkpoint::list(&folder);
+    if found.is_empty() {
+        return Err(InputError::new(
+            dir,
+            format!("--resume: no checkpoint in {}", folder.display()),
+        )
+        .hint("give the folder of a run that wrote checkpoints (--checkpoint-every SECONDS, checkpoint_every() in the scene, or a run stopped by Ctrl-C)")
+        .into());
+    }
+    let mut problems = Vec::new();
+    for (_, path) in &found {
+        let read = |d: &mut Decoder| -> Result<_, String> {
+            if d.u64()? != fingerprint(scene) {
+                return Err("mismatch".into());
+            }
+            let bytes = d.u64()?;
+            let rows = d.u64()?;
+            let schedule = Schedule::restore(d)?;
+            let sim = Simulation::restore(scene, d)?;
+            if !d.is_done() {
+                return Err("it has bytes after its last field".into());
+            }
+            Ok((bytes, rows, schedule, sim))
+        };
+        match Decoder::open(path).and_then(|mut d| read(&mut d)) {
+            Ok((bytes, rows, schedule, sim)) => {
+                let series =
+                    SeriesWriter::resume(&dir.join("series.csv"), scene.series_columns(), bytes)?;
+                if series.rows.len() as u64 != rows {
+                    return Err(Error::Output(format!(
+                        "{}: {} rows up to the checkpoint, which recorded {rows}",
+                        dir.join("series.csv").display(),
+                        series.rows.len()
+                    )));
+                }
+                let w = Writer {
+                    scene,
+                    dir,
+                    series,
+                    schedule,
+                    snapshots: snapshot_times(scene),
+                    checkpoint_every: every,
+                };
+                if !w.schedule.frames.is_empty() {
+                    vtk::write_collection(dir, &w.schedule.frames)?;
+                }
+                let name = file_name(path);
+                return Ok(Start::Ready(Box::new(sim), w, Some(name)));
+            }
+            Err(e) if e == "mismatch" => {
+                return Err(InputError::new(
+                    &scene.file,
+                    format!(
+                        "--resume: {} was written by a different scene or different --set values",
+                        path.display()
+                    ),
+                )
+                .hint("resume with the scene file and --set values of the interrupted run, or start afresh without --resume")
+                .into());
+            }
+            Err(e) => problems.push(format!("{}: {e}", path.display())),
+        }
+    }
+    Err(Error::Output(format!(
+        "--resume: no checkpoint in {} can be read ({})",
+        folder.display(),
+        problems.join("; ")
+    )))
+}
+
+fn snapshot_times(scene: &Scene) -> Vec<f64> {
+    let mut t: Vec<f64> = scene
         .run
         .snapshots
         .iter()
         .map(|t| t - scene.run.time_origin)
         .collect();
-    snapshots.sort_by(f64::total_cmp);
-    let mut next_snapshot = 0;
-    let mut next_output = 1;
-    let bar = progress_bar(opts.progress);
+    t.sort_by(f64::total_cmp);
+    t
+}
 
-    let record = |sim: &Simulation, series: &mut SeriesWriter| -> Result<Duration, Error> {
-        let t0 = Instant::now();
-        series.write(probe::sample(scene, sim))?;
-        Ok(t0.elapsed())
+/// Runs a scene to its end or until it goes unstable, writing every output
+/// as it goes. An unstable run keeps what it wrote and still writes its
+/// summary and plots; only an output failure is an `Err`. With
+/// `opts.resume`, continues from the newest checkpoint in `opts.out`.
+pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
+    let wall = Instant::now();
+    let dir = &opts.out;
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let every = opts.checkpoint_every.or(scene.run.checkpoint_every);
+    let start = if opts.resume {
+        resume(scene, dir, every)?
+    } else {
+        fresh(scene, dir, every)?
     };
-    output_time += record(&sim, &mut series)?;
+    let (mut sim, mut w, resumed_from) = match start {
+        Start::Ready(sim, w, from) => (sim, w, from),
+        Start::Unhealthy(outcome) => return Ok(outcome),
+    };
+    let duration = scene.duration();
+    let output_every = scene.run.output_every;
+    let steps_before = sim.steps;
+    let bar = progress_bar(opts.progress);
     let mut failure = None;
+    let mut interrupted = false;
     // Each step is clipped so that output instants, snapshots and the end
-    // are hit exactly.
+    // are hit exactly (checkpoints are not: they come after the first step
+    // at or after their instant, and change nothing).
     loop {
-        while next_snapshot < snapshots.len() && snapshots[next_snapshot] <= sim.t + 1e-12 {
-            let t0 = Instant::now();
-            for p in snapshot::write(dir, scene, &sim)? {
-                outputs.push(file_name(&p));
-            }
-            output_time += t0.elapsed();
-            next_snapshot += 1;
+        let snaps = w.snapshots.len() as u64;
+        while w.schedule.next_snapshot < snaps
+            && w.snapshots[w.schedule.next_snapshot as usize] <= sim.t + 1e-12
+        {
+            w.snapshot(&sim)?;
+            w.schedule.next_snapshot += 1;
         }
         if sim.t >= duration * (1.0 - 1e-12) {
             break;
         }
-        let mut target = (next_output as f64 * every).min(duration);
-        if next_snapshot < snapshots.len() {
-            target = target.min(snapshots[next_snapshot]);
+        if opts.stop.is_some_and(|s| s.load(Ordering::SeqCst)) {
+            w.checkpoint(&sim, wall.elapsed(), true)?;
+            interrupted = true;
+            break;
+        }
+        w.checkpoint(&sim, wall.elapsed(), false)?;
+        let s = &w.schedule;
+        let mut target = (s.next_output as f64 * output_every).min(duration);
+        if s.next_snapshot < snaps {
+            target = target.min(w.snapshots[s.next_snapshot as usize]);
         }
         if let Err(unstable) = sim.step(target - sim.t) {
             // The state it stopped in, for the diagnosis.
-            output_time += record(&sim, &mut series)?;
-            let t0 = Instant::now();
-            for p in snapshot::write(dir, scene, &sim)? {
-                outputs.push(file_name(&p));
-            }
-            output_time += t0.elapsed();
+            w.record(&sim)?;
+            w.snapshot(&sim)?;
             failure = Some(unstable.reason);
             break;
         }
-        if sim.t >= next_output as f64 * every * (1.0 - 1e-12) || sim.t >= duration * (1.0 - 1e-12)
-        {
-            output_time += record(&sim, &mut series)?;
-            while next_output as f64 * every <= sim.t * (1.0 + 1e-12) {
-                next_output += 1;
+        let next = w.schedule.next_output as f64 * output_every;
+        if sim.t >= next * (1.0 - 1e-12) || sim.t >= duration * (1.0 - 1e-12) {
+            w.record(&sim)?;
+            while w.schedule.next_output as f64 * output_every <= sim.t * (1.0 + 1e-12) {
+                w.schedule.next_output += 1;
             }
             if let Some(bar) = &bar {
                 let done = (sim.t / duration).clamp(0.0, 1.0);
                 bar.set_position((done * 1000.0) as u64);
-                let rate = sim.steps as f64 / wall.elapsed().as_secs_f64().max(1e-9);
+                let rate =
+                    (sim.steps - steps_before) as f64 / wall.elapsed().as_secs_f64().max(1e-9);
                 bar.set_message(format!(
                     "t = {:.4} s  {:.0} steps/s",
                     scene.run.time_origin + sim.t,
@@ -130,22 +431,40 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
     }
 
     let t0 = Instant::now();
-    let errors = compare(scene, &series, dir, &mut outputs)?;
+    let mut outputs = std::mem::take(&mut w.schedule.outputs);
+    let errors = compare(scene, &w.series, dir, &mut outputs)?;
     if !scene.bodies.is_empty() {
-        outputs.push(body_force_plot(scene, &series, dir)?);
+        outputs.push(body_force_plot(scene, &w.series, dir)?);
     }
-    output_time += t0.elapsed();
-    let wall_seconds = wall.elapsed().as_secs_f64();
+    let output_time = w.schedule.output_time + t0.elapsed();
+    let wall_seconds = (w.schedule.wall_before + wall.elapsed()).as_secs_f64();
     let (fluid, wall_n, body) = sim.particles.count_by_kind();
+    let series = w.series;
     let max_dev = series
         .column("max_density_deviation")
         .map(|c| c.iter().map(|p| p.1).fold(0.0, f64::max))
         .unwrap_or(0.0);
     let timings = sim.timings;
-    let healthy = failure.is_none();
+    let healthy = failure.is_none() && !interrupted;
+    let (status, reason) = if interrupted {
+        (
+            "interrupted",
+            Some(format!(
+                "stopped at t = {:.6} s (step {}); resume with: splashdown run {} --resume {} (and the same --set values)",
+                scene.run.time_origin + sim.t,
+                sim.steps,
+                scene.file.display(),
+                dir.display()
+            )),
+        )
+    } else if healthy {
+        ("ok", None)
+    } else {
+        ("unstable", failure)
+    };
     let summary = Summary {
-        status: if healthy { "ok" } else { "unstable" }.into(),
-        reason: failure,
+        status: status.into(),
+        reason,
         steps: sim.steps,
         wall_seconds,
         simulated_seconds: sim.t,
@@ -176,6 +495,8 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
         neighbour_builds: sim.rebuilds,
         neighbours_per_particle: sim.neighbours.pairs() as f64 / sim.neighbours.len().max(1) as f64,
         neighbour_list_bytes: sim.neighbours.bytes() as u64,
+        checkpoints_written: w.schedule.checkpoints,
+        resumed_from,
         outputs: {
             outputs.push("summary.json".into());
             outputs
@@ -186,6 +507,7 @@ pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
     Ok(Outcome {
         summary,
         healthy,
+        interrupted,
         columns: series.columns,
         rows: series.rows,
     })
@@ -224,6 +546,8 @@ fn blank_summary(scene: &Scene) -> Summary {
         neighbour_builds: 0,
         neighbours_per_particle: 0.0,
         neighbour_list_bytes: 0,
+        checkpoints_written: 0,
+        resumed_from: None,
         outputs: Vec::new(),
         warnings: scene.warnings(),
     }

@@ -59,6 +59,9 @@ pub struct Simulation {
     moved: f64,
     /// How many times the neighbour list was built.
     pub rebuilds: u64,
+    /// The positions the list was built on (in storage order): what a
+    /// restart needs to rebuild the very same list.
+    built_on: Vec<crate::dim::Vector>,
     /// For each body, the largest distance of its particles from its centre (m).
     body_reach: Vec<f64>,
     pub pipeline: Pipeline,
@@ -94,6 +97,17 @@ impl Simulation {
     /// Sets up the particles of a validated scene and evaluates the rates
     /// of the initial state.
     pub fn new(scene: &Scene) -> Result<Self, Unstable> {
+        let mut sim = Self::assemble(scene);
+        sim.check_positions()?;
+        sim.evaluate();
+        sim.check_state()?;
+        sim.dt_first = sim.dt_limit;
+        sim.min_dt = scene.health.min_dt.unwrap_or(1e-6 * sim.dt_first);
+        Ok(sim)
+    }
+
+    /// The initial particles and bodies of a scene, not yet evaluated.
+    fn assemble(scene: &Scene) -> Self {
         let particles = setup::particles(scene);
         let bodies = setup::bodies(scene);
         let pipeline = Pipeline::new(scene);
@@ -119,6 +133,7 @@ impl Simulation {
             list_skin: 0.0,
             moved: 0.0,
             rebuilds: 0,
+            built_on: Vec::new(),
             body_reach: Vec::new(),
             pipeline,
             t: 0.0,
@@ -140,11 +155,102 @@ impl Simulation {
         };
         sim.body_reach = body_reach(&sim.particles, sim.bodies.len());
         sim.energy0 = sim.energy().total();
-        sim.check_positions()?;
-        sim.evaluate();
-        sim.check_state()?;
-        sim.dt_first = sim.dt_limit;
-        sim.min_dt = scene.health.min_dt.unwrap_or(1e-6 * sim.dt_first);
+        sim
+    }
+
+    /// Writes the whole state of the run into a checkpoint: everything a
+    /// step reads, so that a restored run takes the very same steps.
+    pub fn save(&self, e: &mut crate::checkpoint::Encoder) {
+        e.u64(self.particles.len() as u64);
+        e.u64(self.bodies.len() as u64);
+        self.particles.save(e);
+        for b in &self.bodies {
+            b.save(e);
+        }
+        self.pipeline.save(e);
+        e.vectors(&self.built_on);
+        for v in [self.skin, self.list_skin, self.moved] {
+            e.f64(v);
+        }
+        e.u64(self.rebuilds);
+        for v in [self.t, self.dt_limit, self.dt, self.dt_min, self.dt_first] {
+            e.f64(v);
+        }
+        e.u64(self.steps);
+        e.f64(self.min_dt);
+        e.str(self.dt_min_limit);
+        let t = &self.timings;
+        for d in [
+            t.neighbours,
+            t.continuity,
+            t.momentum,
+            t.integrate,
+            t.bodies,
+            t.health,
+            t.filter,
+        ] {
+            e.u64(d.as_nanos() as u64);
+        }
+        e.f64(self.accounting.datum);
+        e.f64(self.energy0);
+    }
+
+    /// The run of `scene` in the state a checkpoint holds. The neighbour
+    /// list is rebuilt on the positions it was built on, which gives the
+    /// same list (the grid's counting sort is stable, and those positions
+    /// are already in its order).
+    pub fn restore(scene: &Scene, d: &mut crate::checkpoint::Decoder) -> Result<Self, String> {
+        let mut sim = Self::assemble(scene);
+        let n = d.u64()? as usize;
+        let nb = d.u64()? as usize;
+        if n != sim.particles.len() || nb != sim.bodies.len() {
+            return Err(format!(
+                "it holds {n} particles and {nb} bodies, the scene sets up {} and {}",
+                sim.particles.len(),
+                sim.bodies.len()
+            ));
+        }
+        sim.particles = Particles::restore(d, n)?;
+        for b in &mut sim.bodies {
+            b.restore(d)?;
+        }
+        sim.pipeline.restore(d)?;
+        sim.built_on = d.vectors(Some(n))?;
+        sim.skin = d.f64()?;
+        sim.list_skin = d.f64()?;
+        sim.moved = d.f64()?;
+        sim.rebuilds = d.u64()?;
+        sim.t = d.f64()?;
+        sim.dt_limit = d.f64()?;
+        sim.dt = d.f64()?;
+        sim.dt_min = d.f64()?;
+        sim.dt_first = d.f64()?;
+        sim.steps = d.u64()?;
+        sim.min_dt = d.f64()?;
+        let limit = d.str()?;
+        sim.dt_min_limit = integrator::LIMIT_NAMES
+            .into_iter()
+            .find(|&l| l == limit)
+            .ok_or_else(|| format!("unknown time-step limit \"{limit}\""))?;
+        let mut time = || d.u64().map(Duration::from_nanos);
+        sim.timings = Timings {
+            neighbours: time()?,
+            continuity: time()?,
+            momentum: time()?,
+            integrate: time()?,
+            bodies: time()?,
+            health: time()?,
+            filter: time()?,
+        };
+        sim.accounting.datum = d.f64()?;
+        sim.energy0 = d.f64()?;
+        let radius = sim.pipeline.support() + sim.list_skin;
+        let (grid, order) = crate::neighbours::Grid::build(&sim.built_on, radius);
+        if order.iter().enumerate().any(|(i, &o)| o as usize != i) {
+            return Err("its neighbour-list positions are not in cell order".into());
+        }
+        sim.neighbours = Neighbours::on_sorted(grid, &sim.built_on);
+        sim.body_reach = body_reach(&sim.particles, sim.bodies.len());
         Ok(sim)
     }
 
@@ -156,6 +262,7 @@ impl Simulation {
         let t0 = Instant::now();
         let radius = self.pipeline.support() + skin;
         let order = self.neighbours.rebuild(&mut self.particles, radius);
+        self.built_on.clone_from(&self.particles.pos);
         // (Empty before the first filter pass.)
         if self.pipeline.model.drift_correction() && !self.pipeline.drift_correction.is_empty() {
             crate::particles::reorder(&mut self.pipeline.drift_correction, &order);

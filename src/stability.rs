@@ -115,6 +115,7 @@ pub fn stability(cases: &[Planned], dir: &Path, progress: bool) -> Result<Vec<Ve
             &RunOptions {
                 out: out.clone(),
                 progress: false,
+                ..RunOptions::default()
             },
         )?;
         let s = &outcome.summary;

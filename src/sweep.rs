@@ -269,6 +269,7 @@ pub fn sweep(planned: &[Planned], dir: &Path, progress: bool) -> Result<Outcome,
         let opts = RunOptions {
             out: dir.join(&p.name),
             progress: false,
+            ..RunOptions::default()
         };
         let outcome = run::run(&p.scene, &opts)?;
         let s = &outcome.summary;

@@ -4,3 +4,4 @@ pub mod plot;
 pub mod series;
 pub mod snapshot;
 pub mod summary;
+pub mod vtk;

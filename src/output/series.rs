@@ -30,6 +30,50 @@ impl SeriesWriter {
         Ok(s)
     }
 
+    /// Reopens the series of an interrupted run: keeps its first `bytes`
+    /// bytes (the header and the rows up to a checkpoint, as the checkpoint
+    /// recorded them), drops anything after, and appends from there.
+    pub fn resume(path: &Path, columns: Vec<String>, bytes: u64) -> Result<Self, Error> {
+        let file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(path)
+            .map_err(|e| Error::io(path, e))?;
+        let len = file.metadata().map_err(|e| Error::io(path, e))?.len();
+        if len < bytes {
+            return Err(Error::Output(format!(
+                "{}: {len} bytes, shorter than the {bytes} the checkpoint recorded",
+                path.display()
+            )));
+        }
+        file.set_len(bytes).map_err(|e| Error::io(path, e))?;
+        drop(file);
+        let (read_columns, rows) = read(path)?;
+        if read_columns != columns {
+            return Err(Error::Output(format!(
+                "{}: its columns are not the scene's ({})",
+                path.display(),
+                columns.join(", ")
+            )));
+        }
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|e| Error::io(path, e))?;
+        Ok(SeriesWriter {
+            path: path.to_path_buf(),
+            writer: csv::Writer::from_writer(file),
+            rows,
+            columns,
+        })
+    }
+
+    /// The length of the file so far (bytes), every row flushed.
+    pub fn bytes(&self) -> Result<u64, Error> {
+        let file = self.writer.get_ref();
+        Ok(file.metadata().map_err(|e| Error::io(&self.path, e))?.len())
+    }
+
     /// Appends a row (full precision, so a re-read gives the same numbers).
     pub fn write(&mut self, row: Vec<f64>) -> Result<(), Error> {
         let record: Vec<String> = row.iter().map(|x| format!("{x:e}")).collect();

@@ -51,7 +51,7 @@ pub struct Summary {
     pub scene: String,
     /// The scene script the run came from (as given on the command line).
     pub scene_file: String,
-    /// "ok" or "unstable".
+    /// "ok", "unstable" or "interrupted" (stopped by Ctrl-C; resumable).
     pub status: String,
     pub reason: Option<String>,
     pub steps: u64,
@@ -86,6 +86,10 @@ pub struct Summary {
     /// and the list's memory at that build (bytes).
     pub neighbours_per_particle: f64,
     pub neighbour_list_bytes: u64,
+    /// Restart checkpoints written by the run (all its sessions).
+    pub checkpoints_written: u64,
+    /// The checkpoint this session resumed from (`--resume`), if any.
+    pub resumed_from: Option<String>,
     pub outputs: Vec<String>,
     /// What `Scene::warnings` found (a sound speed too low, a Courant
     /// number above 1).

@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 /// Every function the scene language registers (for suggestions and docs).
-pub const FUNCTIONS: [&str; 34] = [
+pub const FUNCTIONS: [&str; 36] = [
     "param",
     "spacing",
     "kernel",
@@ -38,6 +38,8 @@ pub const FUNCTIONS: [&str; 34] = [
     "run_until",
     "time_origin",
     "output_every",
+    "vtk_every",
+    "checkpoint_every",
     "cfl",
     "neighbour_skin",
     "snapshots",
@@ -131,6 +133,8 @@ struct Builder {
     time_origin: f64,
     t_end: Option<f64>,
     output_every: Option<f64>,
+    vtk_every: Option<f64>,
+    checkpoint_every: Option<f64>,
     cfl: Option<f64>,
     skin_over_h: Option<f64>,
     snapshots: Vec<f64>,
@@ -471,6 +475,12 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
     );
     register_positive(engine, b, "output_every", "interval", |b, v, _| {
         b.output_every = Some(v)
+    });
+    register_positive(engine, b, "vtk_every", "interval", |b, v, _| {
+        b.vtk_every = Some(v)
+    });
+    register_positive(engine, b, "checkpoint_every", "interval", |b, v, _| {
+        b.checkpoint_every = Some(v)
     });
     register_positive(engine, b, "cfl", "number", |b, v, _| b.cfl = Some(v));
     let s = b.clone();
@@ -1384,6 +1394,8 @@ fn finish(b: Builder, path: &Path) -> Result<Scene, InputError> {
             output_every: b.output_every.unwrap_or(duration / 200.0),
             cfl: b.cfl.unwrap_or(0.2),
             skin_over_h: b.skin_over_h.unwrap_or(crate::simulation::SKIN_OVER_H),
+            vtk_every: b.vtk_every,
+            checkpoint_every: b.checkpoint_every,
             snapshots: b.snapshots,
         },
         probes: b.probes,

@@ -154,6 +154,13 @@ pub struct RunControl {
     /// The neighbour list's skin beyond the kernel support, in smoothing
     /// lengths (`neighbour_skin`).
     pub skin_over_h: f64,
+    /// Interval (s) between VTK frames (`vtk_every`), taken at the first
+    /// output instant at or after each multiple; frames are also written at
+    /// the snapshot instants.
+    pub vtk_every: Option<f64>,
+    /// Interval (s of simulated time) between restart checkpoints
+    /// (`checkpoint_every`, or `--checkpoint-every`).
+    pub checkpoint_every: Option<f64>,
     /// Reported times of particle snapshots (s).
     pub snapshots: Vec<f64>,
 }

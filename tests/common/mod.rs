@@ -26,6 +26,7 @@ pub fn run_in(scene: &Scene, dir: &Path) -> Outcome {
         &RunOptions {
             out: dir.to_path_buf(),
             progress: false,
+            ..RunOptions::default()
         },
     )
     .unwrap_or_else(|e| panic!("{e}"))
