@@ -8,7 +8,9 @@
 
 use super::params::{Overrides, Param, ParamValue, Params};
 use super::study::{BoundOf, Case, Expect, SeriesBound, Sweep, Variant};
-use super::{Block, Comparison, Fluid, HealthLimits, Line, Probe, RunControl, Scene, Tank};
+use super::{
+    Block, Comparison, Fluid, HealthLimits, Line, Probe, RunControl, Scene, SourceLines, Tank,
+};
 use crate::body::{BodySpec, Motion, Shape};
 use crate::error::{nearest, InputError};
 use crate::kernel::KernelKind;
@@ -146,6 +148,7 @@ struct Builder {
     expect: Expect,
     series_bounds: Vec<SeriesBound>,
     cases: Vec<Case>,
+    lines: SourceLines,
 }
 
 type Shared = Arc<Mutex<Builder>>;
@@ -166,6 +169,12 @@ fn to_dynamic(v: &ParamValue) -> Dynamic {
 
 fn from_dynamic(ctx: &NativeCallContext, name: &str, v: &Dynamic) -> RhaiResult<ParamValue> {
     if let Ok(x) = v.as_float() {
+        if !x.is_finite() {
+            return fail(
+                ctx,
+                format!("param(\"{name}\", ...): the default must be finite, got {x}{HINT}a parameter is a number the scene uses; NaN and infinity are not"),
+            );
+        }
         Ok(ParamValue::Float(x))
     } else if let Ok(x) = v.as_int() {
         Ok(ParamValue::Int(x))
@@ -196,9 +205,108 @@ fn sandboxed_engine() -> Engine {
     engine.set_max_string_size(1 << 16);
     engine.set_max_array_size(1 << 16);
     engine.set_max_map_size(1 << 10);
+    // Arithmetic goes through the functions of `register_arithmetic`,
+    // which refuse a NaN or infinite result where it is made.
+    engine.set_fast_operators(false);
+    register_arithmetic(&mut engine);
     engine.on_print(|s| eprintln!("{s}"));
     engine.on_debug(|s, _, pos| eprintln!("{pos:?}: {s}"));
     engine
+}
+
+/// A finite result of `a op b`, or an error at the operator.
+fn finite_result(ctx: &NativeCallContext, a: f64, op: &str, b: f64, x: f64) -> RhaiResult<f64> {
+    if x.is_finite() {
+        return Ok(x);
+    }
+    let what = if x.is_nan() {
+        "NaN (not a number)"
+    } else {
+        "infinite"
+    };
+    fail(
+        ctx,
+        format!("{a:?} {op} {b:?} is {what}{HINT}a scene's numbers must be finite: check this expression's operands"),
+    )
+}
+
+/// A finite result of `name(x)`, or an error at the call.
+fn finite_call(ctx: &NativeCallContext, name: &str, a: f64, x: f64) -> RhaiResult<f64> {
+    if x.is_finite() {
+        return Ok(x);
+    }
+    let what = if x.is_nan() {
+        "NaN (not a number)"
+    } else {
+        "infinite"
+    };
+    fail(
+        ctx,
+        format!(
+            "{name}({a:?}) is {what}{HINT}a scene's numbers must be finite: check the argument"
+        ),
+    )
+}
+
+/// Floating-point arithmetic that refuses to make NaN or infinity
+/// (`0.0 / 0.0`, `1e308 * 10.0`, `x *= 1e308`, `sqrt(-1.0)`): the error
+/// names the line
+/// of the expression rather than the function the value reaches, or
+/// nothing at all where it only reaches a comparison.
+fn register_arithmetic(engine: &mut Engine) {
+    type Op = fn(f64, f64) -> f64;
+    let ops: [(&'static str, Op); 6] = [
+        ("+", |a, b| a + b),
+        ("-", |a, b| a - b),
+        ("*", |a, b| a * b),
+        ("/", |a, b| a / b),
+        ("%", |a, b| a % b),
+        ("**", f64::powf),
+    ];
+    let assigns = ["+=", "-=", "*=", "/=", "%=", "**="];
+    for ((op, f), assign) in ops.into_iter().zip(assigns) {
+        engine.register_fn(op, move |ctx: NativeCallContext, a: f64, b: f64| {
+            finite_result(&ctx, a, op, b, f(a, b))
+        });
+        engine.register_fn(
+            assign,
+            move |ctx: NativeCallContext, a: &mut f64, b: f64| -> RhaiResult<()> {
+                *a = finite_result(&ctx, *a, op, b, f(*a, b))?;
+                Ok(())
+            },
+        );
+        engine.register_fn(
+            assign,
+            move |ctx: NativeCallContext, a: &mut f64, b: i64| -> RhaiResult<()> {
+                *a = finite_result(&ctx, *a, op, b as f64, f(*a, b as f64))?;
+                Ok(())
+            },
+        );
+        engine.register_fn(op, move |ctx: NativeCallContext, a: f64, b: i64| {
+            finite_result(&ctx, a, op, b as f64, f(a, b as f64))
+        });
+        engine.register_fn(op, move |ctx: NativeCallContext, a: i64, b: f64| {
+            finite_result(&ctx, a as f64, op, b, f(a as f64, b))
+        });
+    }
+    type Fun = fn(f64) -> f64;
+    let funs: [(&'static str, Fun); 7] = [
+        ("sqrt", f64::sqrt),
+        ("ln", f64::ln),
+        ("log", f64::log10),
+        ("exp", f64::exp),
+        ("asin", f64::asin),
+        ("acos", f64::acos),
+        ("tan", f64::tan),
+    ];
+    for (name, f) in funs {
+        engine.register_fn(name, move |ctx: NativeCallContext, x: f64| {
+            finite_call(&ctx, name, x, f(x))
+        });
+        engine.register_fn(name, move |ctx: NativeCallContext, x: i64| {
+            finite_call(&ctx, name, x as f64, f(x as f64))
+        });
+    }
 }
 
 /// Registers `name(value)`, a function that sets one positive number.
@@ -255,7 +363,8 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
     );
 
     register_positive(engine, b, "spacing", "dx", |b, dx, line| {
-        b.dx = Some((dx, line))
+        b.dx = Some((dx, line));
+        b.lines.spacing = Some(line);
     });
 
     let s = b.clone();
@@ -296,7 +405,10 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
     );
 
     register_positive(engine, b, "density", "rho0", |b, v, _| b.fluid.rho0 = v);
-    register_positive(engine, b, "sound_speed", "c", |b, v, _| b.fluid.c = v);
+    register_positive(engine, b, "sound_speed", "c", |b, v, line| {
+        b.fluid.c = v;
+        b.lines.sound_speed = Some(line);
+    });
     let s = b.clone();
     engine.register_fn(
         "viscosity",
@@ -460,7 +572,10 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
         "run_until",
         move |ctx: NativeCallContext, t: Dynamic| -> RhaiResult<()> {
             let t = num(&ctx, &t, "run_until", "t_end")?;
-            with(&s, |b| b.t_end = Some(t));
+            with(&s, |b| {
+                b.t_end = Some(t);
+                b.lines.run_until = Some(line_of(&ctx));
+            });
             Ok(())
         },
     );
@@ -473,8 +588,9 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
             Ok(())
         },
     );
-    register_positive(engine, b, "output_every", "interval", |b, v, _| {
-        b.output_every = Some(v)
+    register_positive(engine, b, "output_every", "interval", |b, v, line| {
+        b.output_every = Some(v);
+        b.lines.output_every = Some(line);
     });
     register_positive(engine, b, "vtk_every", "interval", |b, v, _| {
         b.vtk_every = Some(v)
@@ -482,7 +598,10 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
     register_positive(engine, b, "checkpoint_every", "interval", |b, v, _| {
         b.checkpoint_every = Some(v)
     });
-    register_positive(engine, b, "cfl", "number", |b, v, _| b.cfl = Some(v));
+    register_positive(engine, b, "cfl", "number", |b, v, line| {
+        b.cfl = Some(v);
+        b.lines.cfl = Some(line);
+    });
     let s = b.clone();
     engine.register_fn(
         "neighbour_skin",
@@ -506,7 +625,11 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
             for t in &times {
                 ts.push(num(&ctx, t, "snapshots", "time")?);
             }
-            with(&s, |b| b.snapshots.extend(ts));
+            let line = line_of(&ctx);
+            with(&s, |b| {
+                b.lines.snapshots.extend(ts.iter().map(|_| line));
+                b.snapshots.extend(ts);
+            });
             Ok(())
         },
     );
@@ -532,7 +655,10 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
                 );
             }
         };
-        with(&s, |b| b.probes.push(probe));
+        with(&s, |b| {
+            b.probes.push(probe);
+            b.lines.probes.push(line_of(&ctx));
+        });
         Ok(())
     });
     let s = b.clone();
@@ -542,7 +668,10 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
             let name = text(&ctx, &name, "pressure_probe", "name")?;
             let x = num(&ctx, &x, "pressure_probe", "x")?;
             let y = num(&ctx, &y, "pressure_probe", "y")?;
-            with(&s, |b| b.probes.push(Probe::Pressure { name, x, y }));
+            with(&s, |b| {
+                b.probes.push(Probe::Pressure { name, x, y });
+                b.lines.probes.push(line_of(&ctx));
+            });
             Ok(())
         },
     );
@@ -798,8 +927,9 @@ fn register_study(engine: &mut Engine, b: &Shared) {
     register_positive(engine, b, "max_energy_drift", "limit", |b, v, _| {
         b.health.max_energy_drift = Some(v)
     });
-    register_positive(engine, b, "max_wall_penetration", "depth", |b, v, _| {
-        b.health.max_wall_penetration = Some(v)
+    register_positive(engine, b, "max_wall_penetration", "depth", |b, v, line| {
+        b.health.max_wall_penetration = Some(v);
+        b.lines.max_wall_penetration = Some(line);
     });
     let s = b.clone();
     let set_jitter = move |ctx: &NativeCallContext, f: &Dynamic, seed: i64| -> RhaiResult<()> {
@@ -1214,8 +1344,243 @@ fn comparison(ctx: &NativeCallContext, spec: &rhai::Map, dir: &Path) -> RhaiResu
     })
 }
 
+/// The keywords of Rhai a scene script may use (for suggestions).
+const KEYWORDS: [&str; 20] = [
+    "let", "const", "if", "else", "while", "loop", "for", "in", "do", "until", "return", "break",
+    "continue", "switch", "fn", "true", "false", "throw", "try", "catch",
+];
+
+/// Rhai's own functions a scene is likely to call (for suggestions).
+const BUILTINS: [&str; 20] = [
+    "sqrt", "abs", "sin", "cos", "tan", "asin", "acos", "atan", "exp", "ln", "log", "floor",
+    "ceiling", "round", "min", "max", "to_float", "to_int", "PI", "print",
+];
+
+/// An identifier of a script: its name, line, and whether a `(` follows
+/// it (a call) or a `:` (a map key).
+struct Word<'a> {
+    name: &'a str,
+    line: Line,
+    call: bool,
+    key: bool,
+    /// Byte offset just past the word.
+    end: usize,
+}
+
+/// The identifiers of a script, outside comments and string literals.
+fn words(source: &str) -> Vec<Word<'_>> {
+    let bytes = source.as_bytes();
+    let mut out = Vec::new();
+    let (mut i, mut line) = (0, 1);
+    while i < bytes.len() {
+        let c = bytes[i];
+        if c == b'\n' {
+            line += 1;
+            i += 1;
+        } else if bytes[i..].starts_with(b"//") {
+            while i < bytes.len() && bytes[i] != b'\n' {
+                i += 1;
+            }
+        } else if bytes[i..].starts_with(b"/*") {
+            i += 2;
+            while i < bytes.len() && !bytes[i..].starts_with(b"*/") {
+                line += (bytes[i] == b'\n') as usize;
+                i += 1;
+            }
+            i += 2;
+        } else if c == b'"' || c == b'`' || c == b'\'' {
+            i += 1;
+            while i < bytes.len() && bytes[i] != c {
+                line += (bytes[i] == b'\n') as usize;
+                i += if bytes[i] == b'\\' { 2 } else { 1 };
+            }
+            i += 1;
+        } else if c.is_ascii_alphabetic() || c == b'_' {
+            let start = i;
+            while i < bytes.len() && (bytes[i].is_ascii_alphanumeric() || bytes[i] == b'_') {
+                i += 1;
+            }
+            let mut j = i;
+            while j < bytes.len() && (bytes[j] == b' ' || bytes[j] == b'\t') {
+                j += 1;
+            }
+            out.push(Word {
+                name: &source[start..i],
+                line,
+                call: bytes.get(j) == Some(&b'('),
+                key: bytes.get(j) == Some(&b':') && bytes.get(j + 1) != Some(&b':'),
+                end: i,
+            });
+        } else if c.is_ascii_digit() {
+            // A number, with its exponent: `1e9` is not the word `e9`.
+            while i < bytes.len() && (bytes[i].is_ascii_alphanumeric() || bytes[i] == b'.') {
+                i += 1;
+            }
+        } else {
+            i += 1;
+        }
+    }
+    out
+}
+
+/// The variables a script declares (`let`, `const`, `for` and function
+/// parameters), each with the line of its first declaration.
+fn declared_variables<'a>(source: &str, words: &[Word<'a>]) -> Vec<(&'a str, Line)> {
+    let mut vars: Vec<(&str, Line)> = Vec::new();
+    let mut add = |w: &Word<'a>| {
+        if !KEYWORDS.contains(&w.name) && !vars.iter().any(|(n, _)| *n == w.name) {
+            vars.push((w.name, w.line));
+        }
+    };
+    for (k, w) in words.iter().enumerate() {
+        match w.name {
+            "let" | "const" => {
+                if let Some(next) = words.get(k + 1) {
+                    add(next);
+                }
+            }
+            // `for x in ...`, `for (x, i) in ...`.
+            "for" => words[k + 1..]
+                .iter()
+                .take(2)
+                .take_while(|v| v.name != "in" && v.line == w.line)
+                .for_each(&mut add),
+            // `fn name(a, b)`: the words before the first `)` after the name.
+            "fn" => {
+                if let Some(name) = words.get(k + 1) {
+                    let close = source[name.end..].find(')').map_or(0, |i| name.end + i);
+                    words[k + 2..]
+                        .iter()
+                        .take_while(|v| v.end <= close)
+                        .for_each(&mut add);
+                }
+            }
+            _ => {}
+        }
+    }
+    vars
+}
+
+/// Optimal string alignment distance: edits and swaps of two neighbours.
+fn swap_distance(a: &str, b: &str) -> usize {
+    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = (a[i - 1] != b[j - 1]) as usize;
+            let mut best = (d[i - 1][j] + 1)
+                .min(d[i][j - 1] + 1)
+                .min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                best = best.min(d[i - 2][j - 2] + 1);
+            }
+            d[i][j] = best;
+        }
+    }
+    d[a.len()][b.len()]
+}
+
+/// The keyword `word` is likely a misspelling of: one letter added, left
+/// out or two neighbours swapped (`lett`, `le`, `fi`, `retrun`), or, in a
+/// keyword of four letters or more, one letter changed (`whilr`). A
+/// changed letter in a short keyword is too likely another word: `dx` is
+/// no misspelt `do`, nor `set` a misspelt `let`.
+fn near_keyword(word: &str) -> Option<&'static str> {
+    if word.len() < 2 || KEYWORDS.contains(&word) {
+        return None;
+    }
+    KEYWORDS.iter().copied().find(|k| {
+        swap_distance(word, k) <= 1
+            && (k.len() >= 4 || word.len() != k.len() || {
+                let (mut a, mut b): (Vec<char>, Vec<char>) =
+                    (word.chars().collect(), k.chars().collect());
+                a.sort_unstable();
+                b.sort_unstable();
+                a == b
+            })
+    })
+}
+
+/// The declared variable `name` is likely a misspelling of: within one
+/// edit for a name of up to four letters, two for a longer one (`dxx`,
+/// `tend`, `body_densty`); never one single letter for another.
+fn near_variable<'a>(name: &str, vars: &[(&'a str, Line)]) -> Option<&'a str> {
+    let limit = if name.chars().count() <= 4 { 1 } else { 2 };
+    vars.iter()
+        .map(|(v, _)| (swap_distance(name, v), *v))
+        .filter(|(d, v)| *d <= limit && (v.len() > 1 || name.len() > 1))
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, v)| v)
+}
+
+/// A Rhai function signature in the scene language's words: `&str |
+/// ImmutableString | String` is a string.
+fn plain_signature(sig: &str) -> String {
+    sig.replace("&str | ImmutableString | String", "string")
+        .replace("f64", "number")
+        .replace("i64", "integer")
+}
+
+/// A hint for a syntax error at `line`: a word there that is no variable,
+/// function or keyword but one letter from a keyword.
+fn syntax_hint(source: &str, line: Line) -> Option<String> {
+    let words = words(source);
+    let vars = declared_variables(source, &words);
+    let known = |w: &str| {
+        vars.iter().any(|(n, _)| *n == w) || FUNCTIONS.contains(&w) || BUILTINS.contains(&w)
+    };
+    words
+        .iter()
+        .filter(|w| w.line == line && !w.key && !known(w.name))
+        .find_map(|w| {
+            let k = near_keyword(w.name)?;
+            // `sin(` is a call, not a misspelt `in`; `fi (x > 1)` may be `if`.
+            let callable = ["if", "while", "switch", "return", "for", "fn"];
+            (!w.call || callable.contains(&k)).then_some((w.name, k))
+        })
+        .map(|(w, k)| format!("`{w}` is not a keyword: did you mean `{k}`?"))
+}
+
+/// A hint for a variable the script uses but never declared.
+fn variable_hint(source: &str, name: &str, line: Option<Line>) -> Option<String> {
+    let words = words(source);
+    let vars = declared_variables(source, &words);
+    if let Some((_, at)) = vars.iter().find(|(n, _)| *n == name) {
+        if line.is_some_and(|l| l < *at) {
+            return Some(format!(
+                "`{name}` is declared later, at line {at}: declare it before its first use"
+            ));
+        }
+        return Some(format!(
+            "`{name}` is declared at line {at}, inside a block (between {{ and }}) that has ended: declare it before the block"
+        ));
+    }
+    if let Some(n) = near_variable(name, &vars) {
+        return Some(format!("did you mean `{n}`?"));
+    }
+    if let Some(k) = near_keyword(name) {
+        return Some(format!("`{name}` is not a keyword: did you mean `{k}`?"));
+    }
+    if FUNCTIONS.contains(&name) || BUILTINS.contains(&name) {
+        return Some(format!("`{name}` is a function: call it, e.g. {name}(...)"));
+    }
+    let known = |v: &str| format!("declare it with `let {name} = ...;` (variables: {v})");
+    let list: Vec<&str> = vars.iter().map(|(n, _)| *n).collect();
+    Some(if list.is_empty() {
+        format!("declare it with `let {name} = ...;` before its use")
+    } else {
+        known(&list.join(", "))
+    })
+}
+
 /// Turns a Rhai error into an `InputError` at the innermost script position.
-fn script_error(file: &Path, err: &EvalAltResult) -> InputError {
+fn script_error(file: &Path, source: &str, err: &EvalAltResult) -> InputError {
     let mut e = err;
     let mut pos = e.position();
     while let EvalAltResult::ErrorInFunctionCall(_, _, inner, p) = e {
@@ -1235,23 +1600,72 @@ fn script_error(file: &Path, err: &EvalAltResult) -> InputError {
                 None => (msg, None),
             }
         }
+        EvalAltResult::ErrorFunctionNotFound(sig, _)
+            if !sig.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') =>
+        {
+            // An operator on values it does not take: `"a" * 2.0`, `[] - 1`.
+            let sig = plain_signature(sig);
+            let op = sig.split(' ').next().unwrap_or(&sig);
+            (
+                format!("the operator `{op}` does not apply to these values: `{sig}`"),
+                Some("arithmetic takes numbers; check for a string, array, map or () where a number should be".into()),
+            )
+        }
         EvalAltResult::ErrorFunctionNotFound(sig, _) => {
             let name = sig.split(' ').next().unwrap_or(sig);
             let name = name.split('(').next().unwrap_or(name);
-            let hint = if FUNCTIONS.contains(&name) {
-                Some(format!(
-                    "{name} exists but not with these arguments ({sig}); see docs in the README"
-                ))
+            let sig = plain_signature(sig);
+            if FUNCTIONS.contains(&name) || BUILTINS.contains(&name) {
+                (
+                    format!("unknown function `{sig}`"),
+                    Some(format!(
+                        "{name} exists but not with these arguments ({sig}); see docs in the README"
+                    )),
+                )
             } else {
-                nearest(name, FUNCTIONS).map(|n| format!("did you mean `{n}`?"))
-            };
-            (format!("unknown function `{sig}`"), hint)
+                let hint = nearest(name, FUNCTIONS)
+                    .or_else(|| nearest(name, BUILTINS))
+                    .or_else(|| near_keyword(name))
+                    .map(|n| format!("did you mean `{n}`?"));
+                (format!("unknown function `{sig}`"), hint)
+            }
         }
+        EvalAltResult::ErrorTooManyOperations(_) => (
+            "the script runs too long (the scene language allows 20 million operations)".into(),
+            Some("an endless loop? check the condition of each `while` and `loop`".into()),
+        ),
+        EvalAltResult::ErrorStackOverflow(_) => (
+            "the script's functions call each other too deep (64 levels at most)".into(),
+            Some("a function that calls itself needs a case that stops".into()),
+        ),
+        EvalAltResult::ErrorVariableNotFound(name, _) => (
+            format!("unknown variable `{name}`"),
+            variable_hint(source, name, pos.line()),
+        ),
         other => (strip_position(&other.to_string()), None),
     };
     let mut out = InputError::new(file, message).at(pos.line(), pos.position());
     out.hint = hint;
     out
+}
+
+/// An error placed on a line of `source`: an error past the last line
+/// (the end of the script) is put on the last line, one with no place on
+/// line 1.
+fn within(mut err: InputError, source: &str) -> InputError {
+    let last = source.lines().count().max(1);
+    match err.line {
+        Some(l) if (1..=last).contains(&l) => {}
+        Some(l) if l > last => {
+            err.line = Some(last);
+            err.column = None;
+        }
+        _ => {
+            err.line = Some(1);
+            err.column = None;
+        }
+    }
+    err
 }
 
 fn strip_position(s: &str) -> String {
@@ -1282,13 +1696,17 @@ pub fn load_source(source: &str, path: &Path, overrides: &Overrides) -> Result<S
     register(&mut engine, &builder, dir);
     let ast = engine.compile(source).map_err(|e| {
         let pos: Position = e.position();
-        InputError::new(
+        let mut err = InputError::new(
             path,
             format!("syntax error: {}", strip_position(&e.to_string())),
         )
-        .at(pos.line(), pos.position())
+        .at(pos.line(), pos.position());
+        err.hint = pos.line().and_then(|l| syntax_hint(source, l));
+        within(err, source)
     })?;
-    engine.run_ast(&ast).map_err(|e| script_error(path, &e))?;
+    engine
+        .run_ast(&ast)
+        .map_err(|e| within(script_error(path, source, &e), source))?;
     drop(engine);
     let b = Arc::try_unwrap(builder)
         .map(|m| m.into_inner().unwrap_or_else(|p| p.into_inner()))
@@ -1344,6 +1762,7 @@ fn check_study(scene: &Scene, declared: &[String]) -> Result<(), InputError> {
             &scene.file,
             "max_wall_penetration() needs a tank to measure from",
         )
+        .line(SourceLines::or_first(scene.lines.max_wall_penetration))
         .hint("add tank(...) or remove max_wall_penetration()"));
     }
     Ok(())
@@ -1365,10 +1784,12 @@ fn finish(b: Builder, path: &Path) -> Result<Scene, InputError> {
     }
     let Some((dx, _)) = b.dx else {
         return Err(InputError::new(path, "the particle spacing is never set")
+            .line(1)
             .hint("add spacing(dx), e.g. let dx = param(\"dx\", 0.01); spacing(dx);"));
     };
     let Some(t_end) = b.t_end else {
         return Err(InputError::new(path, "the end time is never set")
+            .line(1)
             .hint("add run_until(t_end), e.g. run_until(param(\"t_end\", 1.0));"));
     };
     let (kernel, h_over_dx) = b.kernel.unwrap_or((KernelKind::Gaussian, 1.2));
@@ -1407,6 +1828,7 @@ fn finish(b: Builder, path: &Path) -> Result<Scene, InputError> {
         expect: b.expect,
         series_bounds: b.series_bounds,
         cases: b.cases,
+        lines: b.lines,
     };
     check_study(&scene, &declared)?;
     scene.validate()?;

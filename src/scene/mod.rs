@@ -234,10 +234,111 @@ pub struct Scene {
     /// As a stability script: the cases it stands for (none: one case, the
     /// scene itself).
     pub cases: Vec<Case>,
+    /// The script lines of the statements validation may refuse.
+    pub lines: SourceLines,
 }
 
-/// The largest particle count a scene may ask for (about 6 GB of state).
+/// Where the script said what `Scene::validate` checks as a whole, so that
+/// each refusal names the statement to change. A statement the script
+/// never made has no line; refusals about it name line 1.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SourceLines {
+    /// `spacing(dx)`.
+    pub spacing: Option<Line>,
+    /// `sound_speed(c)`.
+    pub sound_speed: Option<Line>,
+    /// `run_until(t_end)`.
+    pub run_until: Option<Line>,
+    /// `output_every(interval)`.
+    pub output_every: Option<Line>,
+    /// `cfl(number)`.
+    pub cfl: Option<Line>,
+    /// The `snapshots([...])` call of each entry of `RunControl::snapshots`.
+    pub snapshots: Vec<Line>,
+    /// The `probe`/`pressure_probe` call of each entry of `Scene::probes`.
+    pub probes: Vec<Line>,
+    /// `max_wall_penetration(depth)`.
+    pub max_wall_penetration: Option<Line>,
+}
+
+impl SourceLines {
+    /// The line of a statement, or line 1 for one the script never made.
+    pub fn or_first(line: Option<Line>) -> Line {
+        line.filter(|&l| l > 0).unwrap_or(1)
+    }
+}
+
+/// The largest particle count a scene may ask for where the machine's
+/// available memory cannot be read (about 9 GB at `BYTES_PER_PARTICLE`).
 pub const MAX_PARTICLES: usize = 20_000_000;
+
+/// Memory per particle (bytes) of a run, with its neighbour list: measured
+/// on this code at 456 B/particle with 163k particles and 403 B/particle
+/// with 643k; the larger, rounded up, so that the estimate errs high.
+pub const BYTES_PER_PARTICLE: f64 = 460.0;
+
+/// The most time steps a scene may ask for: at a few microseconds per
+/// particle-step, 1e9 steps of even a small scene take months.
+pub const MAX_STEPS: f64 = 1.0e9;
+
+/// The memory available to a new process (bytes): `MemAvailable` of
+/// /proc/meminfo, or `None` where it cannot be read.
+pub fn available_memory() -> Option<f64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let mut words = line.split_whitespace().skip(1);
+    let value: f64 = words.next()?.parse().ok()?;
+    let scale = match words.next() {
+        Some("kB") | None => 1024.0,
+        Some(_) => return None,
+    };
+    Some(value * scale).filter(|b| b.is_finite() && *b > 0.0)
+}
+
+/// `x` above `limit`, or not a number at all.
+fn exceeds(x: f64, limit: f64) -> bool {
+    x.is_nan() || x > limit
+}
+
+/// A byte count for people: "550 GB", "22.1 GB", "310 MB".
+fn bytes_text(b: f64) -> String {
+    if !b.is_finite() {
+        return "more than any machine has".into();
+    }
+    if b >= 1e15 {
+        return format!("{b:.1e} bytes");
+    }
+    let (v, unit) = if b >= 1e12 {
+        (b / 1e12, "TB")
+    } else if b >= 1e9 {
+        (b / 1e9, "GB")
+    } else {
+        (b / 1e6, "MB")
+    };
+    if v >= 100.0 {
+        format!("{v:.0} {unit}")
+    } else {
+        format!("{v:.1} {unit}")
+    }
+}
+
+/// A large count for people: "about 1.2e9", or "more than 1e308".
+fn count_text(n: f64) -> String {
+    if n.is_finite() {
+        format!("about {n:.1e}")
+    } else {
+        "more than 1e308".into()
+    }
+}
+
+/// A time or length for people: "0.2", "1e9", "3.6e-303".
+fn number_text(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:.2e}")
+    }
+}
 
 impl Scene {
     /// The smoothing length h (m).
@@ -384,15 +485,50 @@ impl Scene {
         (fluid, wall + body)
     }
 
+    /// Estimated memory of a run (bytes): every particle at
+    /// `BYTES_PER_PARTICLE`.
+    pub fn estimate_bytes(&self) -> f64 {
+        let (fluid, other) = self.estimate_particles();
+        (fluid + other) * BYTES_PER_PARTICLE
+    }
+
+    /// Estimated time step (s) before the run starts, and which limit sets
+    /// it: the acoustic limit cfl h / (c + u), u the flow speed scale, or
+    /// the viscous one cfl h^2 / (2 nu) (`integrator::StepLimits`; the
+    /// force limit depends on the accelerations and is left out).
+    pub fn estimate_dt(&self) -> (f64, &'static str) {
+        let limits = crate::integrator::StepLimits {
+            cfl: self.run.cfl,
+            h: self.h(),
+            c: self.fluid.c,
+            nu: self.fluid.mu / self.fluid.rho0,
+        };
+        limits.limit(self.speed_scale(), 0.0)
+    }
+
+    /// Estimated step count: the duration over the smaller of the time
+    /// step and the output interval (each step ends at the next output
+    /// instant at the latest).
+    pub fn estimate_steps(&self) -> f64 {
+        let (dt, _) = self.estimate_dt();
+        self.duration() / dt.min(self.run.output_every)
+    }
+
     /// Checks the scene as a whole; every error names the script line to change.
     pub fn validate(&self) -> Result<(), InputError> {
         let err = |line: Line, msg: String| InputError::new(&self.file, msg).line(line);
-        let fail = |msg: &str, hint: &str| InputError::new(&self.file, msg).hint(hint);
+        let at = SourceLines::or_first;
+        let lines = &self.lines;
+        // A tank with a body and no water is a dry drop onto the floor,
+        // and water without a tank a free blob; with neither fluid nor
+        // body there is nothing to move.
         if self.blocks.is_empty() && self.bodies.is_empty() {
-            return Err(fail(
-                "the scene has no fluid and no body",
-                "add fluid_block(x0, y0, x1, y1) to the script",
-            ));
+            let (line, what) = match &self.tank {
+                Some(t) => (t.line, "the tank holds no water and no body"),
+                None => (1, "the scene has no fluid and no body"),
+            };
+            return Err(err(line, format!("{what}: there is nothing to simulate"))
+                .hint("add fluid_block(x0, y0, x1, y1) for water, or body(#{...}) for a body"));
         }
         if let Some(t) = &self.tank {
             let (tx1, ty1) = (t.x0 + t.width, t.y0 + t.height);
@@ -457,21 +593,41 @@ impl Scene {
                 .hint("make the block larger or dx smaller"));
             }
         }
-        let (fluid, wall) = self.estimate_particles();
-        if fluid + wall > MAX_PARTICLES as f64 {
-            return Err(fail(
-                &format!(
-                    "the scene would need about {:.3e} particles ({:.1} GB), more than the limit of {:.0e}",
-                    fluid + wall,
-                    (fluid + wall) * 300.0 / 1e9,
-                    MAX_PARTICLES as f64
-                ),
-                "increase dx or shrink the tank",
-            ));
+        let (fluid, other) = self.estimate_particles();
+        let particles = fluid + other;
+        let bytes = self.estimate_bytes();
+        let spacing_line = at(lines.spacing);
+        let too_many = format!(
+            "the scene would need {} particles, about {} of memory",
+            count_text(particles),
+            bytes_text(bytes)
+        );
+        let shrink = "increase dx (memory scales as 1/dx^2) or shrink the tank/fluid blocks";
+        match available_memory() {
+            Some(free) if exceeds(bytes, free) => {
+                return Err(err(
+                    spacing_line,
+                    format!(
+                        "{too_many}; this machine has {} available",
+                        bytes_text(free)
+                    ),
+                )
+                .hint(shrink));
+            }
+            None if exceeds(particles, MAX_PARTICLES as f64) => {
+                return Err(err(
+                    spacing_line,
+                    format!(
+                        "{too_many}, more than the limit of {:.0e} particles (the available memory cannot be read)",
+                        MAX_PARTICLES as f64
+                    ),
+                )
+                .hint(shrink));
+            }
+            _ => {}
         }
         if self.fluid.c <= 0.0 {
-            return Err(fail(
-                "the sound speed is not set",
+            return Err(err(1, "the sound speed is never set".into()).hint(
                 "add sound_speed(C) with C at least ten times the largest flow speed (method.md eq. 8)",
             ));
         }
@@ -479,24 +635,71 @@ impl Scene {
             // Snapshots after t_end are allowed (a shorter run via --set
             // t_end skips them; `check` says so), before the start are not.
             if t.is_nan() || t < self.run.time_origin {
-                return Err(fail(
-                    &format!(
+                let line = at(lines.snapshots.get(i).copied());
+                return Err(err(
+                    line,
+                    format!(
                         "snapshot {} at t = {t} s is before the start of the run ({} s)",
                         i + 1,
                         self.run.time_origin
                     ),
-                    "list snapshot times from the time origin on",
-                ));
+                )
+                .hint("list snapshot times from the time origin on"));
             }
         }
-        if self.duration() <= 0.0 {
-            return Err(fail(
-                &format!(
+        let end_line = at(lines.run_until);
+        if self.duration().is_nan() || self.duration() <= 0.0 {
+            return Err(err(
+                end_line,
+                format!(
                     "t_end = {} s is not after the time origin {} s",
                     self.run.t_end, self.run.time_origin
                 ),
-                "set t_end later than the start of the run",
-            ));
+            )
+            .hint("set t_end later than the start of the run"));
+        }
+        let steps = self.estimate_steps();
+        if exceeds(steps, MAX_STEPS) {
+            let (dt, limit) = self.estimate_dt();
+            let duration = self.duration();
+            let (line, why, hint) = if self.run.output_every < dt {
+                (
+                    at(lines.output_every),
+                    format!(
+                        "every step ends at an output instant, and output_every = {} s is shorter than the time step, about {} s",
+                        number_text(self.run.output_every),
+                        number_text(dt)
+                    ),
+                    "output less often (output_every) or shorten the run (t_end)",
+                )
+            } else if limit == "viscous" {
+                (
+                    end_line,
+                    format!(
+                        "dt about {} s, the viscous limit cfl h^2 / (2 nu)",
+                        number_text(dt)
+                    ),
+                    "shorten the run (t_end), lower the viscosity, or increase dx (the viscous limit scales as dx^2 / nu)",
+                )
+            } else {
+                (
+                    end_line,
+                    format!(
+                        "dt about {} s, the acoustic limit cfl h / (c + u)",
+                        number_text(dt)
+                    ),
+                    "shorten the run (t_end), or increase dx (the acoustic limit scales as dx / c)",
+                )
+            };
+            return Err(err(
+                line,
+                format!(
+                    "the run would take {} time steps over {} s ({why}), more than the limit of {MAX_STEPS:.0e}",
+                    count_text(steps),
+                    number_text(duration)
+                ),
+            )
+            .hint(hint));
         }
         let columns = self.series_columns();
         for c in &self.comparisons {
@@ -512,12 +715,13 @@ impl Scene {
                 .hint("add the probe that writes it, e.g. probe(\"front\")"));
             }
         }
-        for p in &self.probes {
+        for (i, p) in self.probes.iter().enumerate() {
             if *p == Probe::PenetrationDepth && self.bodies.is_empty() {
-                return Err(fail(
-                    "probe(\"penetration_depth\") needs a body",
-                    "add body(#{...}) to the script",
-                ));
+                return Err(err(
+                    at(lines.probes.get(i).copied()),
+                    "probe(\"penetration_depth\") needs a body".into(),
+                )
+                .hint("add body(#{...}) to the script"));
             }
         }
         Ok(())

@@ -26,10 +26,11 @@ impl ParamValue {
     pub fn parse_like(&self, text: &str) -> Result<ParamValue, String> {
         let t = text.trim();
         match self {
-            ParamValue::Float(_) => t
-                .parse::<f64>()
-                .map(ParamValue::Float)
-                .map_err(|_| format!("\"{t}\" is not a number")),
+            ParamValue::Float(_) => match t.parse::<f64>() {
+                Ok(x) if x.is_finite() => Ok(ParamValue::Float(x)),
+                Ok(_) => Err(format!("\"{t}\" is not a finite number")),
+                Err(_) => Err(format!("\"{t}\" is not a number")),
+            },
             ParamValue::Int(_) => t
                 .parse::<i64>()
                 .map(ParamValue::Int)
