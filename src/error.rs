@@ -110,12 +110,31 @@ impl From<InputError> for Error {
     }
 }
 
+/// ` (did you mean "x"?)` for the nearest of `candidates`, or nothing.
+pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+    nearest(word, candidates)
+        .map(|n| format!(" (did you mean \"{n}\"?)"))
+        .unwrap_or_default()
+}
+
 /// The nearest of `candidates` to `word` by edit distance, if it is close
-/// enough to be a likely misspelling.
+/// enough to be a likely misspelling. A word of four or more letters is
+/// also measured against the start of each candidate, so that a misspelt
+/// abbreviation (`wendlnd`) finds its long name (`wendland_c2`).
 pub fn nearest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let mut best: Option<(usize, &str)> = None;
+    let n = word.chars().count();
     for c in candidates {
-        let d = edit_distance(word, c);
+        let mut d = edit_distance(word, c);
+        if n >= 4 && c.chars().count() > n {
+            // (Held to a third of the word: a short word is near the
+            // start of too many names.)
+            let start: String = c.chars().take(n).collect();
+            let p = edit_distance(word, &start);
+            if p <= n / 3 {
+                d = d.min(p);
+            }
+        }
         if best.is_none_or(|(bd, _)| d < bd) {
             best = Some((d, c));
         }

@@ -506,3 +506,66 @@ fn the_command_line_shows_a_keyword_suggestion() {
         "{err}"
     );
 }
+
+// ---------------------------------------------------------------------------
+// Silent mistakes made loud: overlapping water, a parameter with two
+// defaults, a series column twice; and suggestions for every named choice
+
+#[test]
+fn overlapping_fluid_blocks_are_refused_at_the_second() {
+    let e = refusal(&base_with(9, "fluid_block(0.1, 0.0, 0.3, 0.1);"));
+    assert_eq!(e.line, Some(9), "{e}");
+    assert!(e.message.contains("overlaps the one at line 7"), "{e}");
+    assert!(e.message.contains("[0.1, 0.2] x [0, 0.1]"), "{e}");
+    // Edge to edge is fine.
+    assert!(load(&base_with(9, "fluid_block(0.2, 0.0, 0.3, 0.1);")).is_ok());
+}
+
+#[test]
+fn a_parameter_declared_with_two_defaults_is_refused() {
+    let e = refusal(&base_with(9, "let dx2 = param(\"dx\", 0.01);"));
+    assert_eq!(e.line, Some(9), "{e}");
+    assert!(
+        e.message.contains("declared again with another default"),
+        "{e}"
+    );
+    assert!(e.message.contains("line 1 says 0.02"), "{e}");
+    // Read twice with one default, it gives one value.
+    let s = load(&base_with(9, "let dx2 = param(\"dx\", 0.02);")).unwrap();
+    assert_eq!(s.params.0.len(), 2);
+}
+
+#[test]
+fn a_series_column_named_twice_is_refused_at_the_probe() {
+    let e = refusal(&(base_with(9, "probe(\"front\");") + "probe(\"front\");\n"));
+    assert_eq!(e.line, Some(10), "{e}");
+    assert!(e.message.contains("already has a column \"front\""), "{e}");
+    let e = refusal(&base_with(9, "pressure_probe(\"dt\", 0.1, 0.05);"));
+    assert_eq!(e.line, Some(9), "{e}");
+    assert!(e.message.contains("already has a column \"dt\""), "{e}");
+}
+
+#[test]
+fn every_named_choice_suggests_the_nearest() {
+    let cases = [
+        ("kernel(\"wendlnd\", 1.3);", "\"wendland_c2\""),
+        ("eos(\"tiat\");", "\"tait\""),
+        ("density_diffusion(\"fourtaks\", 0.1);", "\"fourtakas\""),
+        (
+            "body(#{ shape: \"circel\", radius: 0.03, x: 0.3, y: 0.25, density: 500.0 });",
+            "\"circle\"",
+        ),
+        (
+            "body(#{ shape: \"circle\", radius: 0.03, x: 0.3, y: 0.25, density: 500.0, translation: \"fre\" });",
+            "\"free\"",
+        ),
+    ];
+    for (line, want) in cases {
+        let e = refusal(&base_with(9, line));
+        assert_eq!(e.line, Some(9), "{line}: {e}");
+        assert!(
+            e.message.contains(&format!("did you mean {want}?")),
+            "{line}: {e}"
+        );
+    }
+}

@@ -12,7 +12,7 @@ use super::{
     Block, Comparison, Fluid, HealthLimits, Line, Probe, RunControl, Scene, SourceLines, Tank,
 };
 use crate::body::{BodySpec, Motion, Shape};
-use crate::error::{nearest, InputError};
+use crate::error::{did_you_mean, nearest, InputError};
 use crate::kernel::KernelKind;
 use crate::model::{Advect, DensityDiffusion, DiffusionScheme, Lans, LansForm, Model};
 use crate::physics::eos::Eos;
@@ -336,7 +336,19 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
             let default = from_dynamic(&ctx, name, &default)?;
             let line = line_of(&ctx);
             with(&s, |b| {
+                // Read again with the same default, a parameter gives the
+                // same value; declared again with another default, one of
+                // the two defaults would be silently ignored.
                 if let Some(p) = b.params.iter().find(|p| p.name == name) {
+                    if p.default != default {
+                        return fail(
+                            &ctx,
+                            format!(
+                                "param \"{name}\" is declared again with another default ({default}; line {} says {}){HINT}declare each parameter once, or give both the same default",
+                                p.line, p.default
+                            ),
+                        );
+                    }
                     return Ok(to_dynamic(&p.value));
                 }
                 let value = match b.overrides.get(name) {
@@ -443,7 +455,8 @@ fn register(engine: &mut Engine, b: &Shared, dir: PathBuf) {
                 return fail(
                     &ctx,
                     format!(
-                        "eos(): unknown equation of state \"{name}\"; known: {}",
+                        "eos(): unknown equation of state \"{name}\"{}; known: {}",
+                        did_you_mean(&name, Eos::NAMES),
                         Eos::NAMES.join(", ")
                     ),
                 );
@@ -1081,7 +1094,8 @@ fn register_model(engine: &mut Engine, b: &Shared) {
             return fail(
                 ctx,
                 format!(
-                    "density_diffusion(): unknown scheme \"{name}\"; known: {}",
+                    "density_diffusion(): unknown scheme \"{name}\"{}; known: {}",
+                    did_you_mean(&name, DiffusionScheme::NAMES),
                     DiffusionScheme::NAMES.join(", ")
                 ),
             );
@@ -1186,8 +1200,9 @@ fn choice(
         None => fail(
             ctx,
             format!(
-                "{func}(): `{key}` must be one of \"{}\", not \"{value}\"",
-                options.join("\", \"")
+                "{func}(): `{key}` must be one of \"{}\", not \"{value}\"{}",
+                options.join("\", \""),
+                did_you_mean(&value, options.iter().copied())
             ),
         ),
     }
@@ -1230,7 +1245,10 @@ fn body_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<BodySpec> 
         other => {
             return fail(
                 ctx,
-                format!("body(): unknown shape \"{other}\"; known: circle, rectangle"),
+                format!(
+                    "body(): unknown shape \"{other}\"{}; known: circle, rectangle",
+                    did_you_mean(other, ["circle", "rectangle"])
+                ),
             )
         }
     };
@@ -1619,7 +1637,7 @@ fn script_error(file: &Path, source: &str, err: &EvalAltResult) -> InputError {
                 (
                     format!("unknown function `{sig}`"),
                     Some(format!(
-                        "{name} exists but not with these arguments ({sig}); see docs in the README"
+                        "{name} exists but not with these arguments ({sig}); see docs/scenes.md"
                     )),
                 )
             } else {

@@ -593,6 +593,28 @@ impl Scene {
                 .hint("make the block larger or dx smaller"));
             }
         }
+        // Two blocks that share area would put two particles on one
+        // lattice site (or half a spacing apart): far too dense water.
+        for (i, a) in self.blocks.iter().enumerate() {
+            for b in &self.blocks[..i] {
+                let wide = a.x1.min(b.x1) - a.x0.max(b.x0);
+                let high = a.y1.min(b.y1) - a.y0.max(b.y0);
+                if wide > 1e-9 * self.dx && high > 1e-9 * self.dx {
+                    return Err(err(
+                        a.line,
+                        format!(
+                            "this fluid_block overlaps the one at line {} ([{}, {}] x [{}, {}] m in common): the water there would be twice as dense",
+                            b.line,
+                            a.x0.max(b.x0),
+                            a.x1.min(b.x1),
+                            a.y0.max(b.y0),
+                            a.y1.min(b.y1)
+                        ),
+                    )
+                    .hint("make the blocks meet edge to edge (one's x1 the other's x0)"));
+                }
+            }
+        }
         let (fluid, other) = self.estimate_particles();
         let particles = fluid + other;
         let bytes = self.estimate_bytes();
@@ -716,6 +738,16 @@ impl Scene {
             }
         }
         for (i, p) in self.probes.iter().enumerate() {
+            let name = p.column();
+            let builtin = columns.iter().take(columns.len() - self.probes.len());
+            let twice = self.probes[..i].iter().any(|q| q.column() == name);
+            if twice || builtin.clone().any(|c| c == name) {
+                return Err(err(
+                    at(lines.probes.get(i).copied()),
+                    format!("the series already has a column \"{name}\""),
+                )
+                .hint("give this probe another name, or drop the second one"));
+            }
             if *p == Probe::PenetrationDepth && self.bodies.is_empty() {
                 return Err(err(
                     at(lines.probes.get(i).copied()),
