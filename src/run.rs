@@ -780,6 +780,22 @@ pub fn describe(scene: &Scene) -> String {
         "time         {} s to {} s, output every {} s\n",
         scene.run.time_origin, scene.run.t_end, scene.run.output_every
     );
+    s += &format!(
+        "estimate     about {:.2e} steps, {:.3} GB of memory\n",
+        scene.estimate_steps(),
+        scene.estimate_bytes() / 1e9
+    );
+    s += &match scene.run.vtk_every {
+        Some(every) => format!(
+            "frames       ParaView frames (frames.pvd) every {every} s and at the snapshots\n"
+        ),
+        None => "frames       ParaView frames (frames.pvd) at the snapshots\n".to_string(),
+    };
+    if let Some(every) = scene.run.checkpoint_every {
+        s += &format!(
+            "checkpoints  every {every} s of simulated time (--checkpoint-every overrides)\n"
+        );
+    }
     s += &format!("model        {}\n", scene.model.label());
     for w in scene.warnings() {
         s += &format!("warning      {w}\n");
