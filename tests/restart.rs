@@ -1,10 +1,9 @@
 //! Checkpoint and restart: a run killed (SIGKILL) or stopped by Ctrl-C
 //! (SIGINT) midway and resumed with `--resume` writes the same `series.csv`,
 //! byte for byte, as a run that was never stopped; a damaged checkpoint is
-//! detected and the one before it used; and the VTK frames read back with
-//! the values of the run.
+//! detected and the one before it used.
 
-use splashdown::output::vtk::{self, Frame};
+use splashdown::output::vtk;
 use splashdown::run::{self, RunOptions};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus};
@@ -294,55 +293,4 @@ fn resume_refuses_another_scene_and_a_folder_without_checkpoints() {
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("no checkpoint"), "{stderr}");
     assert!(stderr.contains("hint:"), "{stderr}");
-}
-
-#[test]
-fn vtk_frames_read_back_with_the_values_of_the_snapshots() {
-    let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path().join("entry");
-    let set = (
-        "water_entry_half_buoyant.rhai",
-        &["dx=0.02", "t_end=0.42"][..],
-    );
-    run_to_end(set, &["--out", dir.to_str().unwrap()]);
-    let frames = vtk::read_collection(&dir.join(vtk::COLLECTION)).unwrap();
-    // Every 0.025 s from the start (0.301 s after release) and at the
-    // snapshots 0.35 and 0.40 s.
-    let times: Vec<f64> = frames.iter().map(|f| f.0).collect();
-    assert_eq!(frames.len(), 7, "{times:?}");
-    for snap in ["0.3500", "0.4000"] {
-        let t: f64 = snap.parse().unwrap();
-        let (_, file) = frames
-            .iter()
-            .find(|f| (f.0 - t).abs() < 1e-9)
-            .unwrap_or_else(|| panic!("a frame at the snapshot t = {t}: {times:?}"));
-        let frame = Frame::read(&dir.join(file)).unwrap();
-        let csv = std::fs::read_to_string(dir.join(format!("snapshot_t{snap}.csv"))).unwrap();
-        let rows: Vec<Vec<&str>> = csv
-            .lines()
-            .skip(1)
-            .map(|l| l.split(',').collect())
-            .collect();
-        assert_eq!(frame.points.len(), rows.len());
-        assert!(
-            frame.kind.contains(&2) && frame.body.contains(&0),
-            "the body is in the frame"
-        );
-        for (i, r) in rows.iter().enumerate() {
-            let v = |k: usize| r[k].parse::<f64>().unwrap();
-            assert_eq!(frame.id[i], r[0].parse::<u32>().unwrap());
-            let kind = ["fluid", "wall", "body"][frame.kind[i] as usize];
-            assert_eq!(kind, r[1]);
-            assert_eq!(
-                frame.points[i],
-                [v(2), v(3)],
-                "position of particle {}",
-                r[0]
-            );
-            assert_eq!(frame.velocity[i], [v(4), v(5)]);
-            assert_eq!(frame.density[i], v(6));
-            assert_eq!(frame.pressure[i], v(7));
-            assert_eq!(frame.body[i] >= 0, kind == "body");
-        }
-    }
 }

@@ -6,145 +6,189 @@
 //! frame), with the point arrays `pressure` (Pa), `density` (kg/m^3),
 //! `velocity` (m/s, z = 0), `kind` (0 fluid, 1 wall, 2 body), `body` (the
 //! body's index, -1 for none) and `id`. Values are written as f64, so a
-//! frame read back gives the numbers of the run.
+//! frame read back gives the numbers of the run, bit for bit.
+//!
+//! The arrays are "binary" in VTK's sense: base64 of a UInt64 byte count
+//! followed by the little-endian values. They are streamed to the file
+//! particle by particle, so a frame costs no memory beyond the id order
+//! (vtkio, which the tests use to read frames back, builds the whole file
+//! in memory first: at 164k particles it doubled a run's peak memory).
 
 use crate::error::Error;
 use crate::particles::Particles;
+use std::io::Write;
 use std::path::{Path, PathBuf};
-use vtkio::model::{
-    Attribute, Attributes, ByteOrder, CellType, Cells, DataSet, IOBuffer, Piece,
-    UnstructuredGridPiece, Version, VertexNumbers, Vtk,
-};
 
 /// The folder of the frames inside a run folder, and the collection's name.
 pub const FOLDER: &str = "frames";
 pub const COLLECTION: &str = "frames.pvd";
 
-/// One frame's particles, as written and as read back.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Frame {
-    /// (x, y) of each point.
-    pub points: Vec<[f64; 2]>,
-    pub pressure: Vec<f64>,
-    pub density: Vec<f64>,
-    pub velocity: Vec<[f64; 2]>,
-    pub kind: Vec<u8>,
-    pub body: Vec<i32>,
-    pub id: Vec<u32>,
-}
-
-impl Frame {
-    /// The particles in id order.
-    pub fn of(ps: &Particles) -> Frame {
-        let mut order: Vec<usize> = (0..ps.len()).collect();
-        order.sort_by_key(|&i| ps.id[i]);
-        Frame {
-            points: order.iter().map(|&i| [ps.pos[i].x, ps.pos[i].y]).collect(),
-            pressure: order.iter().map(|&i| ps.p[i]).collect(),
-            density: order.iter().map(|&i| ps.rho[i]).collect(),
-            velocity: order.iter().map(|&i| [ps.vel[i].x, ps.vel[i].y]).collect(),
-            kind: order.iter().map(|&i| ps.kind[i] as u8).collect(),
-            body: order
-                .iter()
-                .map(|&i| match ps.body[i] {
-                    crate::body::NO_BODY => -1,
-                    b => b as i32,
-                })
-                .collect(),
-            id: order.iter().map(|&i| ps.id[i]).collect(),
-        }
-    }
-
-    fn into_vtk(self, title: String) -> Vtk {
-        let n = self.points.len();
-        let xyz =
-            |v: &[[f64; 2]]| -> Vec<f64> { v.iter().flat_map(|p| [p[0], p[1], 0.0]).collect() };
-        let points = xyz(&self.points);
-        let velocity = xyz(&self.velocity);
-        let point = vec![
-            Attribute::scalars("pressure", 1).with_data(self.pressure),
-            Attribute::scalars("density", 1).with_data(self.density),
-            Attribute::vectors("velocity").with_data(velocity),
-            Attribute::scalars("kind", 1).with_data(self.kind),
-            Attribute::scalars("body", 1).with_data(self.body),
-            Attribute::scalars("id", 1).with_data(self.id),
-        ];
-        Vtk {
-            version: Version::new(),
-            title,
-            byte_order: ByteOrder::LittleEndian,
-            file_path: None,
-            data: DataSet::inline(UnstructuredGridPiece {
-                points: points.into(),
-                cells: Cells {
-                    cell_verts: VertexNumbers::XML {
-                        connectivity: (0..n as u64).collect(),
-                        offsets: (1..=n as u64).collect(),
-                    },
-                    types: vec![CellType::Vertex; n],
-                },
-                data: Attributes {
-                    point,
-                    cell: Vec::new(),
-                },
-            }),
-        }
-    }
-
-    /// Reads a frame written by `write`.
-    pub fn read(path: &Path) -> Result<Frame, Error> {
-        let bad = |msg: String| Error::Output(format!("{}: {msg}", path.display()));
-        let vtk = Vtk::import(path).map_err(|e| bad(format!("cannot read the VTK file: {e}")))?;
-        let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
-            return Err(bad("not an unstructured grid".into()));
-        };
-        let Some(Piece::Inline(piece)) = pieces.into_iter().next() else {
-            return Err(bad("no inline piece".into()));
-        };
-        let array = |name: &str| -> Result<IOBuffer, Error> {
-            piece
-                .data
-                .point
-                .iter()
-                .find_map(|a| match a {
-                    Attribute::DataArray(d) if d.name == name => Some(d.data.clone()),
-                    _ => None,
-                })
-                .ok_or_else(|| bad(format!("no point array \"{name}\"")))
-        };
-        let f64s = |b: IOBuffer, name: &str| match b {
-            IOBuffer::F64(v) => Ok(v),
-            _ => Err(bad(format!("\"{name}\" is not Float64"))),
-        };
-        let pairs = |v: Vec<f64>| v.chunks_exact(3).map(|c| [c[0], c[1]]).collect();
-        let points = match &piece.points {
-            IOBuffer::F64(v) => pairs(v.clone()),
-            _ => return Err(bad("the points are not Float64".into())),
-        };
-        Ok(Frame {
-            points,
-            pressure: f64s(array("pressure")?, "pressure")?,
-            density: f64s(array("density")?, "density")?,
-            velocity: pairs(f64s(array("velocity")?, "velocity")?),
-            kind: match array("kind")? {
-                IOBuffer::U8(v) => v,
-                _ => return Err(bad("\"kind\" is not UInt8".into())),
-            },
-            body: match array("body")? {
-                IOBuffer::I32(v) => v,
-                _ => return Err(bad("\"body\" is not Int32".into())),
-            },
-            id: match array("id")? {
-                IOBuffer::U32(v) => v,
-                _ => return Err(bad("\"id\" is not UInt32".into())),
-            },
-        })
-    }
-}
-
 /// The file name of frame `index`, relative to the run folder.
 pub fn frame_name(index: usize) -> String {
     format!("{FOLDER}/frame_{index:04}.vtu")
+}
+
+/// Base64 (RFC 4648, with padding) written as the bytes come.
+struct Base64<'a, W: Write> {
+    out: &'a mut W,
+    pending: [u8; 3],
+    n: usize,
+}
+
+impl<'a, W: Write> Base64<'a, W> {
+    const ALPHABET: &'static [u8; 64] =
+        b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+    fn new(out: &'a mut W) -> Self {
+        Base64 {
+            out,
+            pending: [0; 3],
+            n: 0,
+        }
+    }
+
+    fn group(&mut self, len: usize) -> std::io::Result<()> {
+        let [a, b, c] = self.pending;
+        let v = (a as u32) << 16 | (b as u32) << 8 | c as u32;
+        let mut quad = [b'='; 4];
+        for (k, q) in quad.iter_mut().enumerate().take(len + 1) {
+            *q = Self::ALPHABET[(v >> (18 - 6 * k) & 63) as usize];
+        }
+        self.out.write_all(&quad)
+    }
+
+    fn bytes(&mut self, data: &[u8]) -> std::io::Result<()> {
+        for &byte in data {
+            self.pending[self.n] = byte;
+            self.n += 1;
+            if self.n == 3 {
+                self.group(3)?;
+                self.n = 0;
+            }
+        }
+        Ok(())
+    }
+
+    fn finish(mut self) -> std::io::Result<()> {
+        if self.n > 0 {
+            self.pending[self.n..].fill(0);
+            self.group(self.n)?;
+        }
+        Ok(())
+    }
+}
+
+/// One `<DataArray>` of `bytes` bytes of values, which `values` writes
+/// into the base64 stream after the byte count.
+fn data_array<W: Write>(
+    out: &mut W,
+    attributes: &str,
+    bytes: usize,
+    values: impl FnOnce(&mut Base64<W>) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    write!(out, "        <DataArray {attributes} format=\"binary\">")?;
+    let mut b64 = Base64::new(out);
+    b64.bytes(&(bytes as u64).to_le_bytes())?;
+    values(&mut b64)?;
+    b64.finish()?;
+    writeln!(out, "</DataArray>")
+}
+
+/// A point array: `size` bytes per particle, in `order`, which `put`
+/// appends for particle `i`.
+fn point_array<W: Write>(
+    out: &mut W,
+    attributes: &str,
+    order: &[u32],
+    size: usize,
+    put: impl Fn(usize, &mut Vec<u8>),
+) -> std::io::Result<()> {
+    data_array(out, attributes, order.len() * size, |b| {
+        let mut buf = Vec::with_capacity(size);
+        for &i in order {
+            buf.clear();
+            put(i as usize, &mut buf);
+            b.bytes(&buf)?;
+        }
+        Ok(())
+    })
+}
+
+/// (x, y, 0) as three f64.
+fn xyz(buf: &mut Vec<u8>, v: &crate::dim::Vector) {
+    for x in [v.x, v.y, 0.0] {
+        buf.extend_from_slice(&x.to_le_bytes());
+    }
+}
+
+fn frame<W: Write>(out: &mut W, title: &str, ps: &Particles) -> std::io::Result<()> {
+    let n = ps.len();
+    let mut order: Vec<u32> = (0..n as u32).collect();
+    order.sort_by_key(|&i| ps.id[i as usize]);
+    let title = title.replace(['<', '>', '&', '"', '-'], " ");
+    writeln!(out, "<?xml version=\"1.0\"?>")?;
+    writeln!(out, "<!-- {title} -->")?;
+    writeln!(
+        out,
+        "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">"
+    )?;
+    writeln!(out, "  <UnstructuredGrid>")?;
+    writeln!(
+        out,
+        "    <Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">"
+    )?;
+    writeln!(
+        out,
+        "      <PointData Scalars=\"pressure\" Vectors=\"velocity\">"
+    )?;
+    let o = &order;
+    point_array(out, "type=\"Float64\" Name=\"pressure\"", o, 8, |i, b| {
+        b.extend_from_slice(&ps.p[i].to_le_bytes())
+    })?;
+    point_array(out, "type=\"Float64\" Name=\"density\"", o, 8, |i, b| {
+        b.extend_from_slice(&ps.rho[i].to_le_bytes())
+    })?;
+    let vectors = "type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\"";
+    point_array(out, vectors, o, 24, |i, b| xyz(b, &ps.vel[i]))?;
+    point_array(out, "type=\"UInt8\" Name=\"kind\"", o, 1, |i, b| {
+        b.push(ps.kind[i] as u8)
+    })?;
+    point_array(out, "type=\"Int32\" Name=\"body\"", o, 4, |i, b| {
+        let body = match ps.body[i] {
+            crate::body::NO_BODY => -1,
+            body => body as i32,
+        };
+        b.extend_from_slice(&body.to_le_bytes())
+    })?;
+    point_array(out, "type=\"UInt32\" Name=\"id\"", o, 4, |i, b| {
+        b.extend_from_slice(&ps.id[i].to_le_bytes())
+    })?;
+    writeln!(out, "      </PointData>")?;
+    writeln!(out, "      <Points>")?;
+    let points = "type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\"";
+    point_array(out, points, o, 24, |i, b| xyz(b, &ps.pos[i]))?;
+    writeln!(out, "      </Points>")?;
+    writeln!(out, "      <Cells>")?;
+    // Cell k is the vertex of point k: connectivity k, offset k + 1,
+    // type 1 (VTK_VERTEX).
+    let counting = |from: u64| {
+        move |b: &mut Base64<W>| (from..from + n as u64).try_for_each(|k| b.bytes(&k.to_le_bytes()))
+    };
+    data_array(
+        out,
+        "type=\"Int64\" Name=\"connectivity\"",
+        8 * n,
+        counting(0),
+    )?;
+    data_array(out, "type=\"Int64\" Name=\"offsets\"", 8 * n, counting(1))?;
+    data_array(out, "type=\"UInt8\" Name=\"types\"", n, |b| {
+        (0..n).try_for_each(|_| b.bytes(&[1]))
+    })?;
+    writeln!(out, "      </Cells>")?;
+    writeln!(out, "    </Piece>")?;
+    writeln!(out, "  </UnstructuredGrid>")?;
+    writeln!(out, "</VTKFile>")?;
+    out.flush()
 }
 
 /// Writes frame `index` of the particles into `run_dir/frames/`; returns
@@ -154,11 +198,11 @@ pub fn write(run_dir: &Path, index: usize, title: &str, ps: &Particles) -> Resul
     let path = run_dir.join(frame_name(index));
     let folder = run_dir.join(FOLDER);
     std::fs::create_dir_all(&folder).map_err(|e| Error::io(&folder, e))?;
-    let tmp = folder.join(format!(".frame_{index:04}.partial.vtu"));
-    Frame::of(ps)
-        .into_vtk(title.to_string())
-        .export(&tmp)
-        .map_err(|e| Error::Output(format!("{}: cannot write the VTK file: {e}", tmp.display())))?;
+    let tmp = folder.join(format!(".frame_{index:04}.vtu.partial"));
+    let file = std::fs::File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
+    let mut out = std::io::BufWriter::new(file);
+    frame(&mut out, title, ps).map_err(|e| Error::io(&tmp, e))?;
+    drop(out);
     std::fs::rename(&tmp, &path).map_err(|e| Error::io(&path, e))?;
     Ok(path)
 }
