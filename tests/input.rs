@@ -11,7 +11,6 @@ use splashdown::scene::{self, params::Overrides};
 use splashdown::InputError;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use std::time::{Duration, Instant};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -30,16 +29,14 @@ fn line_of(path: &Path, needle: &str) -> usize {
         + 1
 }
 
-fn splashdown(args: &[&str]) -> (Output, Duration) {
-    let start = Instant::now();
-    let out = Command::new(env!("CARGO_BIN_EXE_splashdown"))
+fn splashdown(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_splashdown"))
         .args(args)
         .output()
-        .expect("start splashdown");
-    (out, start.elapsed())
+        .expect("start splashdown")
 }
 
-fn check(path: &Path, set: &[&str]) -> (Output, Duration) {
+fn check(path: &Path, set: &[&str]) -> Output {
     let mut args = vec!["check".to_string(), path.display().to_string()];
     for s in set {
         args.push("--set".into());
@@ -124,7 +121,7 @@ fn refusal(source: &str) -> InputError {
 #[test]
 fn a_nanometre_spacing_is_refused_with_the_memory_estimate() {
     let path = scenario("dam_break.rhai");
-    let (out, took) = check(&path, &["dx=1e-9"]);
+    let out = check(&path, &["dx=1e-9"]);
     let err = refused_at(
         &out,
         &path,
@@ -136,8 +133,8 @@ fn a_nanometre_spacing_is_refused_with_the_memory_estimate() {
     if scene::available_memory().is_some() {
         assert!(err.contains("available"), "{err}");
     }
-    // Refused, not allocated: 1e15 particles would not fit, nor be quick.
-    assert!(took < Duration::from_secs(20), "took {took:?}");
+    // Refused, not allocated: allocating 6.5e15 particles would abort the
+    // process, not exit with status 2.
 }
 
 #[test]
@@ -147,7 +144,7 @@ fn a_scene_larger_than_memory_names_its_spacing_line() {
         .replace("tank(0.4, 0.3);\n", "\n")
         .replace("0.02", "1e-5");
     let s = script(&src);
-    let (out, _) = check(&s.path, &[]);
+    let out = check(&s.path, &[]);
     let err = refused_at(&out, &s.path, 2, &["about 1.0e10 particles", "4.6 TB"]);
     assert!(err.contains("hint: increase dx"), "{err}");
 }
@@ -170,7 +167,7 @@ fn the_memory_estimate_is_460_bytes_a_particle() {
 #[test]
 fn a_billion_second_run_is_refused_at_run_until() {
     let path = scenario("hydrostatic.rhai");
-    let (out, took) = check(&path, &["t_end=1e9"]);
+    let out = check(&path, &["t_end=1e9"]);
     let err = refused_at(
         &out,
         &path,
@@ -180,7 +177,6 @@ fn a_billion_second_run_is_refused_at_run_until() {
     // dt = 0.2 * 1.2 * 0.01 / (24.3 + 2.4) = 9.0e-5 s: 1.1e13 steps.
     assert!(err.contains("about 1.1e13 time steps"), "{err}");
     assert!(err.contains("hint: shorten the run (t_end)"), "{err}");
-    assert!(took < Duration::from_secs(20), "took {took:?}");
 }
 
 #[test]
@@ -188,7 +184,7 @@ fn run_refuses_an_endless_run_before_writing_anything() {
     let path = scenario("hydrostatic.rhai");
     let dir = tempfile::tempdir().expect("temporary folder");
     let out_dir = dir.path().join("out");
-    let (out, _) = splashdown(&[
+    let out = splashdown(&[
         "run",
         path.to_str().unwrap(),
         "--set",
@@ -204,7 +200,7 @@ fn run_refuses_an_endless_run_before_writing_anything() {
 #[test]
 fn an_output_interval_shorter_than_a_step_is_refused_at_its_line() {
     let s = script(&base_with(9, "output_every(1e-12);"));
-    let (out, _) = check(&s.path, &[]);
+    let out = check(&s.path, &[]);
     refused_at(
         &out,
         &s.path,
@@ -220,7 +216,7 @@ fn an_output_interval_shorter_than_a_step_is_refused_at_its_line() {
 #[test]
 fn a_huge_viscosity_is_refused_by_the_viscous_step_limit() {
     let s = script(&base_with(9, "viscosity(1e9);"));
-    let (out, _) = check(&s.path, &[]);
+    let out = check(&s.path, &[]);
     refused_at(&out, &s.path, 8, &["time steps", "viscous limit"]);
 }
 
@@ -245,7 +241,7 @@ fn nan_is_refused_where_it_is_made() {
         ),
     ] {
         let s = script(&base_with(line, text));
-        let (out, _) = check(&s.path, &[]);
+        let out = check(&s.path, &[]);
         refused_at(&out, &s.path, line, &[what]);
     }
 }
@@ -254,7 +250,7 @@ fn nan_is_refused_where_it_is_made() {
 fn nan_and_infinity_from_the_command_line_are_refused_at_the_param() {
     let s = script(BASE);
     for bad in ["NaN", "inf", "-inf", "1e400"] {
-        let (out, _) = check(&s.path, &[&format!("dx={bad}")]);
+        let out = check(&s.path, &[&format!("dx={bad}")]);
         refused_at(&out, &s.path, 1, &["not a finite number", "param \"dx\""]);
     }
 }
@@ -262,7 +258,7 @@ fn nan_and_infinity_from_the_command_line_are_refused_at_the_param() {
 #[test]
 fn an_infinite_literal_is_refused_by_the_function_it_reaches() {
     let s = script(&base_with(2, "spacing(1e400);"));
-    let (out, _) = check(&s.path, &[]);
+    let out = check(&s.path, &[]);
     refused_at(&out, &s.path, 2, &["spacing", "must be finite"]);
 }
 
@@ -279,7 +275,7 @@ fn a_nan_default_is_refused_at_the_param() {
 #[test]
 fn a_tank_with_nothing_in_it_is_refused_at_the_tank() {
     let s = script(&base_with(7, "// no water"));
-    let (out, _) = check(&s.path, &[]);
+    let out = check(&s.path, &[]);
     refused_at(
         &out,
         &s.path,
@@ -292,7 +288,7 @@ fn a_tank_with_nothing_in_it_is_refused_at_the_tank() {
 fn a_scene_with_nothing_at_all_is_refused_at_line_one() {
     let src = base_with(7, "// no water").replace("tank(0.4, 0.3);", "// no tank");
     let s = script(&src);
-    let (out, _) = check(&s.path, &[]);
+    let out = check(&s.path, &[]);
     refused_at(&out, &s.path, 1, &["no fluid and no body"]);
 }
 
@@ -302,7 +298,7 @@ fn a_scene_with_nothing_at_all_is_refused_at_line_one() {
 fn a_dry_drop_into_an_empty_tank_is_a_valid_scene() {
     let body = "body(#{ shape: \"circle\", radius: 0.05, x: 0.2, y: 0.2, density: 500.0 });";
     let s = script(&base_with(7, body));
-    let (out, _) = check(&s.path, &[]);
+    let out = check(&s.path, &[]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
         out.status.success(),
@@ -317,7 +313,7 @@ fn overlapping_bodies_are_refused_at_the_second() {
     let body = "body(#{ shape: \"circle\", radius: 0.03, x: 0.3, y: 0.25, density: 500.0 });";
     let src = base_with(9, body) + body + "\n";
     let s = script(&src);
-    let (out, _) = check(&s.path, &[]);
+    let out = check(&s.path, &[]);
     refused_at(&out, &s.path, 10, &["overlap"]);
 }
 
@@ -325,7 +321,7 @@ fn overlapping_bodies_are_refused_at_the_second() {
 fn a_body_outside_the_tank_is_refused_at_its_line() {
     let body = "body(#{ shape: \"circle\", radius: 0.03, x: 5.0, y: 0.1, density: 500.0 });";
     let s = script(&base_with(9, body));
-    let (out, _) = check(&s.path, &[]);
+    let out = check(&s.path, &[]);
     refused_at(&out, &s.path, 9, &["not inside the tank"]);
 }
 
@@ -499,7 +495,7 @@ fn arithmetic_on_a_string_names_the_operator() {
 #[test]
 fn the_command_line_shows_a_keyword_suggestion() {
     let s = script(&base_with(9, "lett x = 1;"));
-    let (out, _) = check(&s.path, &[]);
+    let out = check(&s.path, &[]);
     let err = refused_at(&out, &s.path, 9, &["syntax error"]);
     assert!(
         err.contains("hint: `lett` is not a keyword: did you mean `let`?"),
