@@ -215,12 +215,29 @@ impl Writer<'_> {
 }
 
 /// A hash of what makes a run's results: the scene as validated, without
-/// the settings that only choose when outputs are written.
+/// what only says where things are or when outputs are written (the
+/// script's name and path as spelt on the command line, its line numbers,
+/// the folders of the reference files, the frame and checkpoint intervals).
 fn fingerprint(scene: &Scene) -> u64 {
     let mut s = scene.clone();
     s.run.checkpoint_every = None;
     s.run.vtk_every = None;
-    checkpoint::fnv1a(format!("{s:?}").as_bytes())
+    s.file = PathBuf::new();
+    s.name = String::new();
+    s.lines = Default::default();
+    for c in &mut s.comparisons {
+        c.file = c.file.file_name().map(PathBuf::from).unwrap_or_default();
+    }
+    // Every `line: N` of the pieces of the scene, as Debug spells them.
+    let text = format!("{s:?}");
+    let mut kept = String::with_capacity(text.len());
+    let mut rest = text.as_str();
+    while let Some(i) = rest.find("line: ") {
+        kept += &rest[..i];
+        rest = rest[i + 6..].trim_start_matches(|c: char| c.is_ascii_digit());
+    }
+    kept += rest;
+    checkpoint::fnv1a(kept.as_bytes())
 }
 
 /// The state a run starts from: fresh, or a checkpoint's.

@@ -171,10 +171,29 @@ fn ctrl_c_stops_with_130_and_a_checkpoint_and_the_run_resumes() {
         "stopped midway"
     );
 
-    // Resumed on one thread: the results do not depend on it.
-    run_to_end(
-        ENTRY,
-        &["--resume", cut.to_str().unwrap(), "--threads", "1"],
+    // Resumed on one thread (the results do not depend on it), from a copy
+    // of the scene elsewhere, with a comment line added at its top and its
+    // reference files named by absolute paths (none of which changes the
+    // scene).
+    let moved = tmp.path().join("entry.rhai");
+    let text = std::fs::read_to_string(scenario(ENTRY.0)).unwrap();
+    let text = text.replace(
+        "../reference_data/",
+        &format!("{}/reference_data/", env!("CARGO_MANIFEST_DIR")),
+    );
+    std::fs::write(&moved, format!("// a comment\n{text}")).unwrap();
+    let moved = format!("{}/./entry.rhai", tmp.path().display());
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_splashdown"));
+    cmd.args(["run", &moved, "--quiet", "--threads", "1", "--resume"])
+        .arg(&cut);
+    for s in ENTRY.1 {
+        cmd.args(["--set", s]);
+    }
+    let out = cmd.output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
     );
     assert_same_file(&whole.join("series.csv"), &series);
 }
