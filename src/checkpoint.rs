@@ -14,7 +14,7 @@
 //! What goes in is decided by the owners of the state (`Simulation::save`,
 //! `run`); this module knows only the file.
 //!
-//! Atomicity: the file is written under a temporary name in the same
+//! Atomicity: the file is streamed under a temporary name in the same
 //! folder, synced, and renamed into place (a rename within a folder is
 //! atomic on POSIX file systems), then the folder is synced. A checkpoint
 //! that exists under its final name is therefore complete; the checksum
@@ -35,9 +35,15 @@ pub fn folder(run_dir: &Path) -> PathBuf {
     run_dir.join("checkpoints")
 }
 
+const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+
 /// FNV-1a, 64 bit: a checksum against damage (not against tampering).
 pub fn fnv1a(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    fnv1a_more(FNV_OFFSET, bytes)
+}
+
+/// FNV-1a continued from the state `h` over more bytes.
+fn fnv1a_more(mut h: u64, bytes: &[u8]) -> u64 {
     for &b in bytes {
         h ^= b as u64;
         h = h.wrapping_mul(0x0000_0100_0000_01b3);
@@ -45,15 +51,54 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
     h
 }
 
-/// Builds a payload field by field.
-#[derive(Default)]
+/// Writes a checkpoint field by field, streamed to a temporary file (a
+/// checkpoint costs no memory beyond a buffer); `finish` makes it final.
 pub struct Encoder {
-    bytes: Vec<u8>,
+    out: std::io::BufWriter<std::fs::File>,
+    dir: PathBuf,
+    tmp: PathBuf,
+    path: PathBuf,
+    /// FNV-1a state and length of the payload so far.
+    hash: u64,
+    len: u64,
+    /// The first write error; the fields after it are dropped.
+    error: Option<std::io::Error>,
 }
 
 impl Encoder {
+    /// Starts the checkpoint `dir/name`, under a temporary name.
+    pub fn create(dir: &Path, name: &str) -> std::io::Result<Encoder> {
+        std::fs::create_dir_all(dir)?;
+        let tmp = dir.join(format!(".{name}.partial"));
+        let mut out = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
+        out.write_all(MAGIC)?;
+        out.write_all(&FORMAT.to_le_bytes())?;
+        // The payload's length, written by `finish`.
+        out.write_all(&0u64.to_le_bytes())?;
+        Ok(Encoder {
+            out,
+            dir: dir.to_path_buf(),
+            tmp,
+            path: dir.join(name),
+            hash: FNV_OFFSET,
+            len: 0,
+            error: None,
+        })
+    }
+
+    fn put(&mut self, bytes: &[u8]) {
+        if self.error.is_some() {
+            return;
+        }
+        self.hash = fnv1a_more(self.hash, bytes);
+        self.len += bytes.len() as u64;
+        if let Err(e) = self.out.write_all(bytes) {
+            self.error = Some(e);
+        }
+    }
+
     pub fn u64(&mut self, v: u64) {
-        self.bytes.extend_from_slice(&v.to_le_bytes());
+        self.put(&v.to_le_bytes());
     }
 
     pub fn f64(&mut self, v: f64) {
@@ -62,36 +107,32 @@ impl Encoder {
 
     pub fn str(&mut self, s: &str) {
         self.u64(s.len() as u64);
-        self.bytes.extend_from_slice(s.as_bytes());
+        self.put(s.as_bytes());
     }
 
     pub fn f64s(&mut self, v: &[f64]) {
         self.u64(v.len() as u64);
-        self.bytes.reserve(8 * v.len());
         for x in v {
-            self.bytes.extend_from_slice(&x.to_bits().to_le_bytes());
+            self.f64(*x);
         }
     }
 
     pub fn u32s(&mut self, v: &[u32]) {
         self.u64(v.len() as u64);
-        self.bytes.reserve(4 * v.len());
         for x in v {
-            self.bytes.extend_from_slice(&x.to_le_bytes());
+            self.put(&x.to_le_bytes());
         }
     }
 
     pub fn u8s(&mut self, v: &[u8]) {
         self.u64(v.len() as u64);
-        self.bytes.extend_from_slice(v);
+        self.put(v);
     }
 
     pub fn vectors(&mut self, v: &[Vector]) {
         self.u64(v.len() as u64);
-        self.bytes.reserve(16 * v.len());
         for x in v {
-            self.bytes.extend_from_slice(&x.x.to_bits().to_le_bytes());
-            self.bytes.extend_from_slice(&x.y.to_bits().to_le_bytes());
+            self.vector(x);
         }
     }
 
@@ -100,44 +141,42 @@ impl Encoder {
         self.f64(v.y);
     }
 
-    pub fn len(&self) -> usize {
-        self.bytes.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.bytes.is_empty()
-    }
-
-    /// Writes the checkpoint file `dir/name` atomically: a temporary file,
-    /// synced, renamed into place; then the folder is synced.
-    pub fn write_atomically(&self, dir: &Path, name: &str) -> std::io::Result<PathBuf> {
-        std::fs::create_dir_all(dir)?;
-        let path = dir.join(name);
-        let tmp = dir.join(format!(".{name}.partial"));
-        {
-            let file = std::fs::File::create(&tmp)?;
-            let mut out = std::io::BufWriter::new(file);
-            out.write_all(MAGIC)?;
-            out.write_all(&FORMAT.to_le_bytes())?;
-            out.write_all(&(self.bytes.len() as u64).to_le_bytes())?;
-            out.write_all(&self.bytes)?;
-            out.write_all(&fnv1a(&self.bytes).to_le_bytes())?;
-            let file = out.into_inner().map_err(|e| e.into_error())?;
-            file.sync_all()?;
+    /// Ends the checkpoint: the checksum, the length in the header, a sync,
+    /// the rename into place, and a sync of the folder (which makes the
+    /// rename durable). On an error the temporary file is removed.
+    pub fn finish(mut self) -> std::io::Result<PathBuf> {
+        let result = self.seal();
+        if result.is_err() {
+            let _ = std::fs::remove_file(&self.tmp);
         }
-        std::fs::rename(&tmp, &path)?;
-        // The rename itself is made durable by syncing the folder.
-        if let Ok(d) = std::fs::File::open(dir) {
+        result
+    }
+
+    fn seal(&mut self) -> std::io::Result<PathBuf> {
+        use std::io::{Seek, SeekFrom};
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        self.out.write_all(&self.hash.to_le_bytes())?;
+        self.out.flush()?;
+        let file = self.out.get_mut();
+        file.seek(SeekFrom::Start(24))?;
+        file.write_all(&self.len.to_le_bytes())?;
+        file.sync_all()?;
+        std::fs::rename(&self.tmp, &self.path)?;
+        if let Ok(d) = std::fs::File::open(&self.dir) {
             let _ = d.sync_all();
         }
-        Ok(path)
+        Ok(self.path.clone())
     }
 }
 
 /// Reads a payload back, field by field, in the order it was written.
 pub struct Decoder {
+    /// The whole file; the payload is `bytes[at..end]` as read so far.
     bytes: Vec<u8>,
     at: usize,
+    end: usize,
 }
 
 impl Decoder {
@@ -162,18 +201,18 @@ impl Decoder {
                 32 + len + 8
             ));
         }
-        let payload = &data[32..32 + len];
-        if fnv1a(payload) != word(32 + len) {
+        if fnv1a(&data[32..32 + len]) != word(32 + len) {
             return Err("its checksum does not match: the file is damaged".into());
         }
         Ok(Decoder {
-            bytes: payload.to_vec(),
-            at: 0,
+            bytes: data,
+            at: 32,
+            end: 32 + len,
         })
     }
 
     fn take(&mut self, n: usize) -> Result<&[u8], String> {
-        if self.at + n > self.bytes.len() {
+        if self.at + n > self.end {
             return Err("it ends before its last field".into());
         }
         let s = &self.bytes[self.at..self.at + n];
@@ -241,7 +280,7 @@ impl Decoder {
 
     /// Whether every field has been read.
     pub fn is_done(&self) -> bool {
-        self.at == self.bytes.len()
+        self.at == self.end
     }
 }
 

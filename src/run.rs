@@ -192,7 +192,9 @@ impl Writer<'_> {
         }
         let t0 = Instant::now();
         s.checkpoints += 1;
-        let mut e = Encoder::default();
+        let folder = checkpoint::folder(self.dir);
+        let name = checkpoint::file_name(sim.steps);
+        let mut e = Encoder::create(&folder, &name).map_err(|err| Error::io(&folder, err))?;
         e.u64(fingerprint(self.scene));
         e.u64(self.series.bytes()?);
         e.u64(self.series.rows.len() as u64);
@@ -205,9 +207,7 @@ impl Writer<'_> {
         saved.output_time += t0.elapsed();
         saved.save(&mut e);
         sim.save(&mut e);
-        let folder = checkpoint::folder(self.dir);
-        e.write_atomically(&folder, &checkpoint::file_name(sim.steps))
-            .map_err(|err| Error::io(&folder, err))?;
+        e.finish().map_err(|err| Error::io(&folder, err))?;
         checkpoint::prune(&folder);
         s.output_time += t0.elapsed();
         Ok(())
