@@ -565,3 +565,31 @@ fn every_named_choice_suggests_the_nearest() {
         );
     }
 }
+
+#[test]
+fn a_body_key_that_would_be_ignored_is_refused() {
+    let body = |keys: &str| format!("body(#{{ x: 0.3, y: 0.25, {keys} }});");
+    for (keys, want) in [
+        (
+            "shape: \"rectangle\", width: 0.05, height: 0.03, radius: 0.02, density: 500.0",
+            "a rectangle has no `radius`",
+        ),
+        (
+            "shape: \"circle\", radius: 0.03, height: 0.03, density: 500.0",
+            "a circle has no `height`",
+        ),
+        (
+            "shape: \"circle\", radius: 0.03, density: 500.0, mass: 1.0",
+            "not both",
+        ),
+    ] {
+        let e = refusal(&base_with(9, &body(keys)));
+        assert_eq!(e.line, Some(9), "{keys}: {e}");
+        assert!(e.message.contains(want), "{keys}: {e}");
+    }
+    assert!(load(&base_with(
+        9,
+        &body("shape: \"circle\", radius: 0.03, mass: 1.0")
+    ))
+    .is_ok());
+}

@@ -1234,6 +1234,18 @@ fn body_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<BodySpec> 
             )
         }
     };
+    // A key of the other shape would be silently ignored.
+    let foreign: &[&str] = match shape_name.as_str() {
+        "circle" => &["width", "height"],
+        "rectangle" => &["radius"],
+        _ => &[],
+    };
+    if let Some(key) = foreign.iter().find(|k| spec.contains_key(**k)) {
+        return fail(
+            ctx,
+            format!("body(): a {shape_name} has no `{key}`{HINT}a circle takes `radius`, a rectangle `width` and `height`"),
+        );
+    }
     let shape = match shape_name.as_str() {
         "circle" => Shape::Circle {
             radius: pos("radius")?,
@@ -1257,7 +1269,13 @@ fn body_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<BodySpec> 
         Ok(Motion::from_name(name).unwrap_or(Motion::Free))
     };
     let mass = match (get("mass"), get("density")) {
-        (Some(_), _) => pos("mass")?,
+        (Some(_), Some(_)) => {
+            return fail(
+                ctx,
+                format!("body(): give its `density` or its `mass`, not both{HINT}the mass is the density times the shape's area"),
+            )
+        }
+        (Some(_), None) => pos("mass")?,
         (None, Some(_)) => pos("density")? * shape.area(),
         (None, None) => {
             return fail(
