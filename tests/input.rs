@@ -593,3 +593,20 @@ fn a_body_key_that_would_be_ignored_is_refused() {
     ))
     .is_ok());
 }
+
+#[test]
+fn expect_and_variants_exclude_each_other() {
+    let variant = "variant(#{ name: \"coarse\", set: #{ dx: 0.04 } });";
+    // expect() after a variant, and a variant after expect(): each refused
+    // at its own line, naming the other.
+    let e = refusal(&(base_with(9, variant) + "expect(\"unstable\", \"density\");\n"));
+    assert_eq!(e.line, Some(10), "{e}");
+    assert!(e.message.contains("\"coarse\" first"), "{e}");
+    let e = refusal(&(base_with(9, "expect(\"ok\");") + variant + "\n"));
+    assert_eq!(e.line, Some(10), "{e}");
+    assert!(
+        e.message.contains("line 9 gives the script's verdict"),
+        "{e}"
+    );
+    assert!(load(&base_with(9, variant)).is_ok());
+}

@@ -146,6 +146,8 @@ struct Builder {
     jitter: Option<(f64, u64)>,
     sweep: Option<Sweep>,
     expect: Expect,
+    /// The line of the script's expect(), if it has one.
+    expect_line: Option<Line>,
     series_bounds: Vec<SeriesBound>,
     cases: Vec<Case>,
     lines: SourceLines,
@@ -977,13 +979,25 @@ fn register_study(engine: &mut Engine, b: &Shared) {
             Ok(())
         },
     );
+    // A script's expect() and its variants' `expect` keys exclude each
+    // other: with variants, a script-wide verdict would be ignored.
+    let set_expect = |ctx: &NativeCallContext, b: &mut Builder, e: Expect| -> RhaiResult<()> {
+        if let Some(c) = b.cases.first() {
+            return fail(
+                ctx,
+                format!("expect(): this script has variant lines (\"{}\" first), and each variant carries its own verdict{HINT}move the verdict into the variants: variant(#{{ name, set, expect, reason }})", c.name),
+            );
+        }
+        b.expect = e;
+        b.expect_line = Some(line_of(ctx));
+        Ok(())
+    };
     let s = b.clone();
     engine.register_fn(
         "expect",
         move |ctx: NativeCallContext, verdict: Dynamic| -> RhaiResult<()> {
             let e = expectation(&ctx, "expect", &verdict, None)?;
-            with(&s, |b| b.expect = e);
-            Ok(())
+            with(&s, |b| set_expect(&ctx, b, e))
         },
     );
     let s = b.clone();
@@ -991,8 +1005,7 @@ fn register_study(engine: &mut Engine, b: &Shared) {
         "expect",
         move |ctx: NativeCallContext, verdict: Dynamic, reason: Dynamic| -> RhaiResult<()> {
             let e = expectation(&ctx, "expect", &verdict, Some(&reason))?;
-            with(&s, |b| b.expect = e);
-            Ok(())
+            with(&s, |b| set_expect(&ctx, b, e))
         },
     );
     for (func, of) in [
@@ -1033,6 +1046,12 @@ fn register_study(engine: &mut Engine, b: &Shared) {
         move |ctx: NativeCallContext, spec: rhai::Map| -> RhaiResult<()> {
             let c = case_spec(&ctx, &spec)?;
             with(&s, |b| {
+                if let Some(line) = b.expect_line {
+                    return fail(
+                        &ctx,
+                        format!("variant(): line {line} gives the script's verdict with expect(), and a script with variants gives each its own{HINT}drop that expect() and give each variant its `expect` (default \"ok\")"),
+                    );
+                }
                 if b.cases.iter().any(|o| o.name == c.name) {
                     return fail(
                         &ctx,
