@@ -105,6 +105,14 @@ impl Particles {
         n
     }
 
+    /// The storage indices in the order of the particles' ids (the order of
+    /// creation, which outputs keep whatever the storage order).
+    pub fn by_id(&self) -> Vec<u32> {
+        let mut order: Vec<u32> = (0..self.len() as u32).collect();
+        order.sort_by_key(|&i| self.id[i as usize]);
+        order
+    }
+
     /// Reorders every array so that new index `i` holds old particle `order[i]`.
     pub fn permute(&mut self, order: &[u32]) {
         reorder(&mut self.pos, order);

@@ -68,7 +68,9 @@ struct Schedule {
 }
 
 impl Schedule {
-    fn save(&self, e: &mut Encoder) {
+    /// Writes the schedule into a checkpoint; `wall` is this session's
+    /// wall time so far, saved added to the earlier sessions'.
+    fn save(&self, e: &mut Encoder, wall: Duration) {
         for v in [
             self.next_output,
             self.next_snapshot,
@@ -88,7 +90,7 @@ impl Schedule {
             e.str(o);
         }
         e.u64(self.output_time.as_nanos() as u64);
-        e.u64(self.wall_before.as_nanos() as u64);
+        e.u64((self.wall_before + wall).as_nanos() as u64);
         e.u64(self.checkpoints);
     }
 
@@ -198,14 +200,7 @@ impl Writer<'_> {
         e.u64(fingerprint(self.scene));
         e.u64(self.series.bytes()?);
         e.u64(self.series.rows.len() as u64);
-        let mut saved = Schedule {
-            frames: s.frames.clone(),
-            outputs: s.outputs.clone(),
-            wall_before: s.wall_before + wall,
-            ..*s
-        };
-        saved.output_time += t0.elapsed();
-        saved.save(&mut e);
+        s.save(&mut e, wall);
         sim.save(&mut e);
         e.finish().map_err(|err| Error::io(&folder, err))?;
         checkpoint::prune(&folder);

@@ -111,12 +111,7 @@ impl Simulation {
         let particles = setup::particles(scene);
         let bodies = setup::bodies(scene);
         let pipeline = Pipeline::new(scene);
-        let limits = StepLimits {
-            cfl: scene.run.cfl,
-            h: scene.h(),
-            c: scene.fluid.c,
-            nu: scene.fluid.mu / scene.fluid.rho0,
-        };
+        let limits = scene.step_limits();
         let f = &scene.fluid;
         let accounting = Accounting::new(f.eos, f.rho0, f.c, f.gravity(), &particles);
         let max_wall_penetration = scene.health.max_wall_penetration.and_then(|d| {
@@ -250,7 +245,8 @@ impl Simulation {
             return Err("its neighbour-list positions are not in cell order".into());
         }
         sim.neighbours = Neighbours::on_sorted(grid, &sim.built_on);
-        sim.body_reach = body_reach(&sim.particles, sim.bodies.len());
+        // (`body_reach`, set by `assemble`, depends only on the body-frame
+        // offsets, which the checkpoint holds unchanged, in another order.)
         Ok(sim)
     }
 

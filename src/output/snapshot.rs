@@ -21,8 +21,7 @@ pub fn write(dir: &Path, scene: &Scene, sim: &Simulation) -> Result<Vec<PathBuf>
     // otherwise hold ~100 MB of text in memory.
     let file = std::fs::File::create(&csv_path).map_err(|e| Error::io(&csv_path, e))?;
     let mut out = std::io::BufWriter::new(file);
-    let mut order: Vec<u32> = (0..ps.len() as u32).collect();
-    order.sort_by_key(|&i| ps.id[i as usize]);
+    let order = ps.by_id();
     let write_rows = |out: &mut std::io::BufWriter<std::fs::File>| -> std::io::Result<()> {
         writeln!(out, "id,kind,x,y,vx,vy,rho,p")?;
         for &i in &order {

@@ -123,8 +123,7 @@ fn xyz(buf: &mut Vec<u8>, v: &crate::dim::Vector) {
 
 fn frame<W: Write>(out: &mut W, title: &str, ps: &Particles) -> std::io::Result<()> {
     let n = ps.len();
-    let mut order: Vec<u32> = (0..n as u32).collect();
-    order.sort_by_key(|&i| ps.id[i as usize]);
+    let order = ps.by_id();
     let title = title.replace(['<', '>', '&', '"', '-'], " ");
     writeln!(out, "<?xml version=\"1.0\"?>")?;
     writeln!(out, "<!-- {title} -->")?;

@@ -12,7 +12,7 @@ use super::{
     Block, Comparison, Fluid, HealthLimits, Line, Probe, RunControl, Scene, SourceLines, Tank,
 };
 use crate::body::{BodySpec, Motion, Shape};
-use crate::error::{did_you_mean, nearest, InputError};
+use crate::error::{did_you_mean, edit_distance, nearest, InputError};
 use crate::kernel::KernelKind;
 use crate::model::{Advect, DensityDiffusion, DiffusionScheme, Lans, LansForm, Model};
 use crate::physics::eos::Eos;
@@ -216,24 +216,9 @@ fn sandboxed_engine() -> Engine {
     engine
 }
 
-/// A finite result of `a op b`, or an error at the operator.
-fn finite_result(ctx: &NativeCallContext, a: f64, op: &str, b: f64, x: f64) -> RhaiResult<f64> {
-    if x.is_finite() {
-        return Ok(x);
-    }
-    let what = if x.is_nan() {
-        "NaN (not a number)"
-    } else {
-        "infinite"
-    };
-    fail(
-        ctx,
-        format!("{a:?} {op} {b:?} is {what}{HINT}a scene's numbers must be finite: check this expression's operands"),
-    )
-}
-
-/// A finite result of `name(x)`, or an error at the call.
-fn finite_call(ctx: &NativeCallContext, name: &str, a: f64, x: f64) -> RhaiResult<f64> {
+/// `x`, the value of `expr`, if it is finite; else an error at the
+/// expression.
+fn finite(ctx: &NativeCallContext, expr: impl FnOnce() -> String, x: f64) -> RhaiResult<f64> {
     if x.is_finite() {
         return Ok(x);
     }
@@ -245,9 +230,20 @@ fn finite_call(ctx: &NativeCallContext, name: &str, a: f64, x: f64) -> RhaiResul
     fail(
         ctx,
         format!(
-            "{name}({a:?}) is {what}{HINT}a scene's numbers must be finite: check the argument"
+            "{} is {what}{HINT}a scene's numbers must be finite: check the operands",
+            expr()
         ),
     )
+}
+
+/// A finite result of `a op b`, or an error at the operator.
+fn finite_result(ctx: &NativeCallContext, a: f64, op: &str, b: f64, x: f64) -> RhaiResult<f64> {
+    finite(ctx, || format!("{a:?} {op} {b:?}"), x)
+}
+
+/// A finite result of `name(a)`, or an error at the call.
+fn finite_call(ctx: &NativeCallContext, name: &str, a: f64, x: f64) -> RhaiResult<f64> {
+    finite(ctx, || format!("{name}({a:?})"), x)
 }
 
 /// Floating-point arithmetic that refuses to make NaN or infinity
@@ -1516,31 +1512,6 @@ fn declared_variables<'a>(source: &str, words: &[Word<'a>]) -> Vec<(&'a str, Lin
     vars
 }
 
-/// Optimal string alignment distance: edits and swaps of two neighbours.
-fn swap_distance(a: &str, b: &str) -> usize {
-    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
-    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
-    for (i, row) in d.iter_mut().enumerate() {
-        row[0] = i;
-    }
-    for (j, cell) in d[0].iter_mut().enumerate() {
-        *cell = j;
-    }
-    for i in 1..=a.len() {
-        for j in 1..=b.len() {
-            let cost = (a[i - 1] != b[j - 1]) as usize;
-            let mut best = (d[i - 1][j] + 1)
-                .min(d[i][j - 1] + 1)
-                .min(d[i - 1][j - 1] + cost);
-            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                best = best.min(d[i - 2][j - 2] + 1);
-            }
-            d[i][j] = best;
-        }
-    }
-    d[a.len()][b.len()]
-}
-
 /// The keyword `word` is likely a misspelling of: one letter added, left
 /// out or two neighbours swapped (`lett`, `le`, `fi`, `retrun`), or, in a
 /// keyword of four letters or more, one letter changed (`whilr`). A
@@ -1551,7 +1522,7 @@ fn near_keyword(word: &str) -> Option<&'static str> {
         return None;
     }
     KEYWORDS.iter().copied().find(|k| {
-        swap_distance(word, k) <= 1
+        edit_distance(word, k) <= 1
             && (k.len() >= 4 || word.len() != k.len() || {
                 let (mut a, mut b): (Vec<char>, Vec<char>) =
                     (word.chars().collect(), k.chars().collect());
@@ -1568,7 +1539,7 @@ fn near_keyword(word: &str) -> Option<&'static str> {
 fn near_variable<'a>(name: &str, vars: &[(&'a str, Line)]) -> Option<&'a str> {
     let limit = if name.chars().count() <= 4 { 1 } else { 2 };
     vars.iter()
-        .map(|(v, _)| (swap_distance(name, v), *v))
+        .map(|(v, _)| (edit_distance(name, v), *v))
         .filter(|(d, v)| *d <= limit && (v.len() > 1 || name.len() > 1))
         .min_by_key(|(d, _)| *d)
         .map(|(_, v)| v)

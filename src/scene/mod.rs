@@ -497,13 +497,17 @@ impl Scene {
     /// the viscous one cfl h^2 / (2 nu) (`integrator::StepLimits`; the
     /// force limit depends on the accelerations and is left out).
     pub fn estimate_dt(&self) -> (f64, &'static str) {
-        let limits = crate::integrator::StepLimits {
+        self.step_limits().limit(self.speed_scale(), 0.0)
+    }
+
+    /// The constants of the time-step limits (CFL, force, viscous; method.md §1).
+    pub fn step_limits(&self) -> crate::integrator::StepLimits {
+        crate::integrator::StepLimits {
             cfl: self.run.cfl,
             h: self.h(),
             c: self.fluid.c,
             nu: self.fluid.mu / self.fluid.rho0,
-        };
-        limits.limit(self.speed_scale(), 0.0)
+        }
     }
 
     /// Estimated step count: the duration over the smaller of the time
