@@ -322,3 +322,39 @@ pub fn prune(dir: &Path) {
         }
     }
 }
+
+/// A type whose arrays a checkpoint stores: what lets every per-particle
+/// array be saved and restored from its one declaration
+/// (`crate::particles::particle_arrays!`).
+pub trait Column: Sized {
+    fn save(v: &[Self], e: &mut Encoder);
+    /// Reads an array of `expected` entries (any length when `None`).
+    fn restore(d: &mut Decoder, expected: Option<usize>) -> Result<Vec<Self>, String>;
+}
+
+impl Column for f64 {
+    fn save(v: &[Self], e: &mut Encoder) {
+        e.f64s(v)
+    }
+    fn restore(d: &mut Decoder, expected: Option<usize>) -> Result<Vec<Self>, String> {
+        d.f64s(expected)
+    }
+}
+
+impl Column for u32 {
+    fn save(v: &[Self], e: &mut Encoder) {
+        e.u32s(v)
+    }
+    fn restore(d: &mut Decoder, expected: Option<usize>) -> Result<Vec<Self>, String> {
+        d.u32s(expected)
+    }
+}
+
+impl Column for Vector {
+    fn save(v: &[Self], e: &mut Encoder) {
+        e.vectors(v)
+    }
+    fn restore(d: &mut Decoder, expected: Option<usize>) -> Result<Vec<Self>, String> {
+        d.vectors(expected)
+    }
+}

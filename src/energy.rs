@@ -58,7 +58,7 @@ impl Accounting {
     /// The datum at the lowest fluid or body particle of `ps`.
     pub fn new(eos: Eos, rho0: f64, c: f64, gravity: Vector, ps: &Particles) -> Self {
         let datum = (0..ps.len())
-            .filter(|&i| ps.kind[i] != Kind::Wall)
+            .filter(|&i| crate::boundary::moves(ps.kind[i]))
             .map(|i| -gravity.dot(&ps.pos[i]))
             .fold(f64::INFINITY, f64::min);
         Accounting {

@@ -115,7 +115,7 @@ fn scan_run(ps: &Particles, rho0: f64, run: std::ops::Range<usize>) -> Scan {
             (dev_max, dev_at) = (dev, i);
         }
         let a2 = if fluid { a.norm_squared() } else { 0.0 };
-        let u2 = if kind != Kind::Wall {
+        let u2 = if crate::boundary::moves(kind) {
             u.norm_squared()
         } else {
             0.0
@@ -140,7 +140,7 @@ pub fn first_escaped(ps: &Particles, domain: &[f64; 4]) -> Option<usize> {
         .with_min_len(CHUNK)
         .find_first(|&i| {
             let x = ps.pos[i];
-            ps.kind[i] != Kind::Wall
+            crate::boundary::moves(ps.kind[i])
                 && !(x.x >= domain[0] && x.x <= domain[2] && x.y >= domain[1] && x.y <= domain[3])
         })
 }
@@ -156,7 +156,9 @@ pub fn first_through_wall(ps: &Particles, faces: &[f64; 3], depth: f64) -> Optio
     (0..ps.len())
         .into_par_iter()
         .with_min_len(1024)
-        .find_first(|&i| ps.kind[i] != Kind::Wall && beyond_walls(&ps.pos[i], faces) > depth)
+        .find_first(|&i| {
+            crate::boundary::moves(ps.kind[i]) && beyond_walls(&ps.pos[i], faces) > depth
+        })
 }
 
 /// A particle's description for a diagnosis.

@@ -274,6 +274,41 @@ impl KernelKind {
     }
 }
 
+/// The kernel and h/dx a scene gets when it names none: the seed's
+/// Gaussian (docs/method.md eq. 14) at h = 1.2 dx.
+pub const DEFAULT_KERNEL: (KernelKind, f64) = (KernelKind::Gaussian, 1.2);
+
+/// The resolution of a run, computed once from the scene: what setup, the
+/// passes, the probes and the neighbour grid all receive.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Resolution {
+    /// Initial particle spacing dx (m).
+    pub dx: f64,
+    /// Smoothing length h = (h/dx) dx (m).
+    pub h: f64,
+    /// The kernel's support (m), beyond which W = 0.
+    pub support: f64,
+    /// The neighbour list's skin (m) beyond the support.
+    pub skin: f64,
+}
+
+impl Resolution {
+    pub fn new(kernel: KernelKind, dx: f64, h_over_dx: f64, skin_over_h: f64) -> Self {
+        let h = h_over_dx * dx;
+        Resolution {
+            dx,
+            h,
+            support: kernel.support_over_h() * h,
+            skin: skin_over_h * h,
+        }
+    }
+
+    /// The radius the neighbour list is built with: support plus skin.
+    pub fn search_radius(&self) -> f64 {
+        self.support + self.skin
+    }
+}
+
 impl KernelKind {
     /// W(r) of this kernel at smoothing length h (outside hot loops).
     pub fn w(&self, h: f64, r: f64) -> f64 {

@@ -29,33 +29,130 @@ impl Kind {
     }
 }
 
-/// All particles of a run.
-#[derive(Clone, Debug, Default)]
-pub struct Particles {
-    /// Position (m).
-    pub pos: Vec<Vector>,
-    /// Velocity (m/s) at the end of the last step.
-    pub vel: Vec<Vector>,
-    /// Density (kg/m^3).
-    pub rho: Vec<f64>,
-    /// Pressure (Pa), from the equation of state at the current density
-    /// (written by the pipeline's eos pass, after the density update).
-    pub p: Vec<f64>,
-    /// Mass per unit span (kg/m).
-    pub mass: Vec<f64>,
-    pub kind: Vec<Kind>,
-    /// Stable identity (the index at creation).
-    pub id: Vec<u32>,
-    /// The body a body particle belongs to (`body::NO_BODY` for others).
-    pub body: Vec<u32>,
-    /// A body particle's offset from its body's centre, in the body frame.
-    pub local: Vec<Vector>,
-    /// Acceleration du/dt (m/s^2), the momentum equation's result.
-    pub acc: Vec<Vector>,
-    /// Density rate d rho/dt (kg/m^3/s), the continuity equation's result.
-    pub drho: Vec<f64>,
-    /// Half-step velocity of the leapfrog (m/s).
-    pub vel_half: Vec<Vector>,
+/// Declares a structure of per-particle arrays, one `Vec` per field, and
+/// derives from that one declaration everything that must visit every
+/// array: appending one entry (`push` takes a record of every field, so
+/// a field left out is a compile error), the reorder after a neighbour
+/// rebuild (`permute`) and the checkpoint (`save`, `restore`). A new array
+/// is one line in the declaration and cannot be forgotten in a restart.
+///
+/// Used for the particles and for the per-particle state the terms of
+/// `crate::physics` carry from one step to the next.
+#[macro_export]
+macro_rules! per_particle {
+    (
+        $(#[$smeta:meta])*
+        pub struct $name:ident, one $record:ident {
+            $( $(#[$fmeta:meta])* pub $field:ident : $ty:ty ),* $(,)?
+        }
+    ) => {
+        $(#[$smeta])*
+        #[derive(Clone, Debug, Default)]
+        pub struct $name {
+            $( $(#[$fmeta])* pub $field: Vec<$ty>, )*
+        }
+
+        /// The values of one entry of every array.
+        #[derive(Clone, Copy, Debug)]
+        pub struct $record {
+            $( pub $field: $ty, )*
+        }
+
+        impl $name {
+            /// Appends one entry to every array.
+            pub fn push_record(&mut self, r: $record) {
+                $( self.$field.push(r.$field); )*
+            }
+
+            /// Reorders every array so that new index `i` holds old entry
+            /// `order[i]`; an array still empty (not computed yet) stays empty.
+            pub fn permute(&mut self, order: &[u32]) {
+                $( if !self.$field.is_empty() {
+                    $crate::particles::reorder(&mut self.$field, order);
+                } )*
+            }
+
+            /// Writes every array, in storage order, into a checkpoint.
+            pub fn save(&self, e: &mut $crate::checkpoint::Encoder) {
+                $( <$ty as $crate::checkpoint::Column>::save(&self.$field, e); )*
+            }
+
+            /// Reads the arrays `save` wrote: each of `n` entries, or empty
+            /// where `empty_ok` (state not computed yet).
+            pub fn restore(
+                d: &mut $crate::checkpoint::Decoder,
+                n: usize,
+                empty_ok: bool,
+            ) -> Result<Self, String> {
+                Ok($name {
+                    $( $field: {
+                        let v = <$ty as $crate::checkpoint::Column>::restore(
+                            d,
+                            (!empty_ok).then_some(n),
+                        )?;
+                        if !v.is_empty() && v.len() != n {
+                            return Err(format!(
+                                "the array {} has {} entries, {n} were expected",
+                                stringify!($field),
+                                v.len()
+                            ));
+                        }
+                        v
+                    }, )*
+                })
+            }
+        }
+    };
+}
+
+per_particle! {
+    /// All particles of a run.
+    pub struct Particles, one Particle {
+        /// Position (m).
+        pub pos: Vector,
+        /// Velocity (m/s) at the end of the last step.
+        pub vel: Vector,
+        /// Density (kg/m^3).
+        pub rho: f64,
+        /// Pressure (Pa), from the equation of state at the current density
+        /// (written by the pipeline's eos pass, after the density update).
+        pub p: f64,
+        /// Mass per unit span (kg/m).
+        pub mass: f64,
+        pub kind: Kind,
+        /// Stable identity (the index at creation).
+        pub id: u32,
+        /// The body a body particle belongs to (`body::NO_BODY` for others).
+        pub body: u32,
+        /// A body particle's offset from its body's centre, in the body frame.
+        pub local: Vector,
+        /// Acceleration du/dt (m/s^2), the momentum equation's result.
+        pub acc: Vector,
+        /// Density rate d rho/dt (kg/m^3/s), the continuity equation's result.
+        pub drho: f64,
+        /// Half-step velocity of the leapfrog (m/s).
+        pub vel_half: Vector,
+    }
+}
+
+impl crate::checkpoint::Column for Kind {
+    fn save(v: &[Self], e: &mut crate::checkpoint::Encoder) {
+        e.u8s(&v.iter().map(|k| *k as u8).collect::<Vec<u8>>());
+    }
+    fn restore(
+        d: &mut crate::checkpoint::Decoder,
+        expected: Option<usize>,
+    ) -> Result<Vec<Self>, String> {
+        d.u8s(expected)?
+            .into_iter()
+            .map(|k| match k {
+                0 => Ok(Kind::Fluid),
+                1 => Ok(Kind::Wall),
+                2 => Ok(Kind::Body),
+                _ => Err(format!("unknown particle kind {k}")),
+            })
+            .collect()
+    }
 }
 
 impl Particles {
@@ -70,18 +167,20 @@ impl Particles {
     /// Appends one particle at rest.
     pub fn push(&mut self, kind: Kind, pos: Vector, rho: f64, mass: f64) {
         let id = self.pos.len() as u32;
-        self.pos.push(pos);
-        self.vel.push(Vector::zeros());
-        self.rho.push(rho);
-        self.p.push(0.0);
-        self.mass.push(mass);
-        self.kind.push(kind);
-        self.id.push(id);
-        self.body.push(crate::body::NO_BODY);
-        self.local.push(Vector::zeros());
-        self.acc.push(Vector::zeros());
-        self.drho.push(0.0);
-        self.vel_half.push(Vector::zeros());
+        self.push_record(Particle {
+            pos,
+            vel: Vector::zeros(),
+            rho,
+            p: 0.0,
+            mass,
+            kind,
+            id,
+            body: crate::body::NO_BODY,
+            local: Vector::zeros(),
+            acc: Vector::zeros(),
+            drho: 0.0,
+            vel_half: Vector::zeros(),
+        });
     }
 
     /// Appends a particle of body `body` at body-frame offset `local`.
@@ -111,74 +210,6 @@ impl Particles {
         let mut order: Vec<u32> = (0..self.len() as u32).collect();
         order.sort_by_key(|&i| self.id[i as usize]);
         order
-    }
-
-    /// Reorders every array so that new index `i` holds old particle `order[i]`.
-    pub fn permute(&mut self, order: &[u32]) {
-        reorder(&mut self.pos, order);
-        reorder(&mut self.vel, order);
-        reorder(&mut self.rho, order);
-        reorder(&mut self.p, order);
-        reorder(&mut self.mass, order);
-        reorder(&mut self.kind, order);
-        reorder(&mut self.id, order);
-        reorder(&mut self.body, order);
-        reorder(&mut self.local, order);
-        reorder(&mut self.acc, order);
-        reorder(&mut self.drho, order);
-        reorder(&mut self.vel_half, order);
-    }
-}
-
-impl Particles {
-    /// Writes every array, in storage order, into a checkpoint.
-    pub fn save(&self, e: &mut crate::checkpoint::Encoder) {
-        e.vectors(&self.pos);
-        e.vectors(&self.vel);
-        e.f64s(&self.rho);
-        e.f64s(&self.p);
-        e.f64s(&self.mass);
-        e.u8s(&self.kind.iter().map(|k| *k as u8).collect::<Vec<u8>>());
-        e.u32s(&self.id);
-        e.u32s(&self.body);
-        e.vectors(&self.local);
-        e.vectors(&self.acc);
-        e.f64s(&self.drho);
-        e.vectors(&self.vel_half);
-    }
-
-    /// Reads the arrays `save` wrote; `n` is the particle count expected.
-    pub fn restore(d: &mut crate::checkpoint::Decoder, n: usize) -> Result<Particles, String> {
-        let n = Some(n);
-        let pos = d.vectors(n)?;
-        let vel = d.vectors(n)?;
-        let rho = d.f64s(n)?;
-        let p = d.f64s(n)?;
-        let mass = d.f64s(n)?;
-        let kind = d
-            .u8s(n)?
-            .into_iter()
-            .map(|k| match k {
-                0 => Ok(Kind::Fluid),
-                1 => Ok(Kind::Wall),
-                2 => Ok(Kind::Body),
-                _ => Err(format!("unknown particle kind {k}")),
-            })
-            .collect::<Result<Vec<Kind>, String>>()?;
-        Ok(Particles {
-            pos,
-            vel,
-            rho,
-            p,
-            mass,
-            kind,
-            id: d.u32s(n)?,
-            body: d.u32s(n)?,
-            local: d.vectors(n)?,
-            acc: d.vectors(n)?,
-            drho: d.f64s(n)?,
-            vel_half: d.vectors(n)?,
-        })
     }
 }
 

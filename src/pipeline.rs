@@ -1,5 +1,5 @@
 //! The passes one evaluation of the right-hand side runs, chosen once at
-//! setup from what the scene's model uses (`crate::model`).
+//! setup from what the scene's model uses (`crate::model`, `crate::physics::scheme`).
 //!
 //! A pass is a gather: for every particle a it sums pair terms over a's
 //! neighbours b, in the fixed order of the cell grid, and writes only a's
@@ -16,18 +16,25 @@
 //!    of eq. 7, gravity for fluid particles, and where the model asks for
 //!    them Monaghan's artificial viscosity and the LANS term (eq. 17).
 //!
-//! Every optional term is a const generic of its pass: a scene that does
-//! not use it runs a loop without it, not a loop that tests for it per
-//! pair. With none of them, the passes are exactly those of eq. 6 and 7.
+//! The terms each pass sums are those of the scene's scheme
+//! (`crate::physics::scheme`); each pass is compiled for the set of terms
+//! it runs, so a scene that does not use a term runs a loop without it,
+//! not a loop that tests for it per pair. With none of the optional terms,
+//! the passes are exactly those of eq. 6 and 7. How wall and body
+//! particles take part is the boundary model's (`crate::boundary`).
 //! The integrator (see `integrator`) runs continuity at the middle of the
 //! step and the filter and momentum at its end.
 
+use crate::boundary;
 use crate::dim::Vector;
 use crate::kernel::{CubicSpline, Gaussian, Kernel, KernelKind, WendlandC2};
-use crate::model::{Advect, DiffusionScheme, LansForm, Model};
+use crate::model::Model;
 use crate::neighbours::Neighbours;
 use crate::particles::{Kind, Particles};
-use crate::physics::{continuity, diffusion, eos::Eos, lans, momentum};
+use crate::physics::eos::Eos;
+use crate::physics::lans::Filtered;
+use crate::physics::scheme::{continuity_terms, filter_terms, momentum_terms, Scheme};
+use crate::physics::{Fields, Own, Pair, PairTerm};
 use crate::scene::Scene;
 use rayon::prelude::*;
 
@@ -54,12 +61,26 @@ macro_rules! with_kernel {
     };
 }
 
+crate::per_particle! {
+    /// The per-particle state the terms carry from one step to the next
+    /// (reordered with the particles, saved in checkpoints).
+    pub struct TermState, one TermValues {
+        /// What a fluid particle's drift adds to its velocity (ubar - u when
+        /// particles move with ubar, plus the XSPH correction), written by the
+        /// filter pass (empty when it does not run; zero, and unused, when the
+        /// model has no drift correction).
+        pub drift_correction: Vector,
+    }
+}
+
 /// The right-hand side of a scene, with its constants.
 #[derive(Clone, Debug)]
 pub struct Pipeline {
     pub kernel: KernelKind,
     /// Smoothing length h (m).
     pub h: f64,
+    /// The kernel's support (m): the neighbour search radius before the skin.
+    support: f64,
     pub rho0: f64,
     pub c: f64,
     pub mu: f64,
@@ -67,136 +88,107 @@ pub struct Pipeline {
     pub eos: Eos,
     /// The equations solved: NS or LANS, and the stabilisers.
     pub model: Model,
+    /// The terms of `model`, with their constants.
+    pub scheme: Scheme,
+    /// How wall and body particles take part in the passes.
+    pub boundary: boundary::Boundary,
     /// Whether the scene has rigid bodies (the body reduction and motion run).
     pub bodies: bool,
-    /// P / rho^2 per particle, written by the eos pass.
+    /// P / rho^2 per particle, written by the eos pass (scratch: recomputed
+    /// before every read).
     p_rho2: Vec<f64>,
-    /// V = m / rho per particle, written at the start of each pass that
-    /// sums V_b (continuity with density diffusion, the filter) so that the
-    /// pair loops do not divide; the LANS momentum sum reads the filter's.
+    /// V = m / rho per particle, written at the start of each pass whose
+    /// terms read V_b, so that the pair loops do not divide; the LANS
+    /// momentum sum reads the filter's (scratch).
     volume: Vec<f64>,
     /// The filtered velocity ubar (eq. 15) per particle, written by the
-    /// filter pass (empty when it does not run).
+    /// filter pass (empty when it does not run; scratch, read by the
+    /// momentum pass that follows).
     pub ubar: Vec<Vector>,
-    /// What a fluid particle's drift adds to its velocity (ubar - u when
-    /// particles move with ubar, plus the XSPH correction), written by the
-    /// filter pass (empty when it does not run; zero, and unused, when the
-    /// model has no drift correction).
-    pub drift_correction: Vec<Vector>,
+    /// What the terms carry between steps.
+    pub state: TermState,
 }
 
 impl Pipeline {
     pub fn new(scene: &Scene) -> Self {
+        let res = scene.resolution();
+        let f = &scene.fluid;
         Pipeline {
             kernel: scene.kernel,
-            h: scene.h(),
-            rho0: scene.fluid.rho0,
-            c: scene.fluid.c,
-            mu: scene.fluid.mu,
-            gravity: scene.fluid.gravity(),
-            eos: scene.fluid.eos,
+            h: res.h,
+            support: res.support,
+            rho0: f.rho0,
+            c: f.c,
+            mu: f.mu,
+            gravity: f.gravity(),
+            eos: f.eos,
             model: scene.model,
+            scheme: Scheme::new(&scene.model, res.h, f.rho0, f.c, f.mu, f.gravity()),
+            boundary: boundary::Boundary::new(scene),
             bodies: !scene.bodies.is_empty(),
             p_rho2: Vec::new(),
             volume: Vec::new(),
             ubar: Vec::new(),
-            drift_correction: Vec::new(),
+            state: TermState::default(),
         }
     }
 
     /// Whether the viscous term runs (mu > 0).
     pub fn viscous(&self) -> bool {
-        self.mu > 0.0
+        self.scheme.viscosity.is_some()
     }
 
-    /// The neighbour search radius: the kernel's support.
+    /// The neighbour search radius before the skin: the kernel's support.
     pub fn support(&self) -> f64 {
-        self.kernel.support_over_h() * self.h
+        self.support
     }
 
     /// The passes and terms this pipeline runs, in order.
     pub fn terms(&self) -> Vec<&'static str> {
-        let m = &self.model;
-        let mut t = vec!["continuity"];
-        if let Some(d) = m.density_diffusion {
-            t.push(match d.scheme {
-                DiffusionScheme::Molteni => "density_diffusion_molteni",
-                DiffusionScheme::Fourtakas => "density_diffusion_fourtakas",
-            });
-        }
-        t.push("eos");
-        if let Some(l) = m.lans {
-            t.push("lans_filter");
-            if l.shepard {
-                t.push("lans_shepard");
-            }
-        }
-        if m.xsph.is_some() {
-            t.push("xsph");
-        }
-        t.push("pressure");
-        if self.viscous() {
-            t.push("viscosity");
-        }
-        if m.artificial_viscosity.is_some() {
-            t.push("artificial_viscosity");
-        }
-        if let Some(l) = m.lans {
-            t.push("lans_term");
-            t.push(match l.form {
-                LansForm::Paper => "lans_paper_form",
-                LansForm::Difference => "lans_difference_form",
-            });
-            if l.advect == Advect::Ubar {
-                t.push("advect_ubar");
-            }
-        }
-        if self.gravity != Vector::zeros() {
-            t.push("gravity");
-        }
+        let mut t = self.scheme.names();
         if self.bodies {
             t.push("body");
         }
         t
     }
 
+    /// The drift correction of the last filter pass, if the model drifts
+    /// particles with one and the pass has run.
+    pub fn drift_correction(&self) -> Option<&[Vector]> {
+        let c = &self.state.drift_correction;
+        (self.model.drift_correction() && !c.is_empty()).then_some(c.as_slice())
+    }
+
     /// The continuity pass (eq. 6, and density diffusion if the model has
     /// it): d rho/dt of every particle, with the velocities `ps.vel_half`.
     /// `nb` must hold the particles' neighbours.
     pub fn continuity(&mut self, ps: &mut Particles, nb: &Neighbours) {
-        let diffusion = self.model.density_diffusion.is_some();
-        if diffusion {
-            self.refresh_volume(ps);
-        }
-        with_kernel!(self, k => {
-            if diffusion {
-                continuity::<_, true>(&k, self, ps, nb)
-            } else {
-                continuity::<_, false>(&k, self, ps, nb)
+        let scheme = self.scheme;
+        continuity_terms!(scheme, |terms| {
+            if reads_volume(&terms) {
+                self.refresh_volume(ps);
             }
+            with_kernel!(self, k => continuity(&k, terms, self, ps, nb))
         })
     }
 
     /// The filter pass, if the model has one (LANS or XSPH): ubar (eq. 15)
     /// and the drift correction from the velocities `ps.vel_half`.
     pub fn filter(&mut self, ps: &Particles, nb: &Neighbours) {
-        if !self.model.filter_pass() {
+        if self.scheme.filter.is_none() {
             return;
         }
         self.refresh_volume(ps);
         let mut ubar = std::mem::take(&mut self.ubar);
-        let mut corr = std::mem::take(&mut self.drift_correction);
+        let mut corr = std::mem::take(&mut self.state.drift_correction);
         ubar.resize(ps.len(), Vector::zeros());
         corr.resize(ps.len(), Vector::zeros());
-        with_kernel!(self, k => {
-            if self.model.xsph.is_some() {
-                filter::<_, true>(&k, self, ps, nb, &mut ubar, &mut corr)
-            } else {
-                filter::<_, false>(&k, self, ps, nb, &mut ubar, &mut corr)
-            }
+        let scheme = self.scheme;
+        filter_terms!(scheme, |terms| {
+            with_kernel!(self, k => filter(&k, terms, self, ps, nb, &mut ubar, &mut corr))
         });
         self.ubar = ubar;
-        self.drift_correction = corr;
+        self.state.drift_correction = corr;
     }
 
     /// The equation of state, then the momentum pass (eq. 7, and the LANS
@@ -206,40 +198,25 @@ impl Pipeline {
     /// filter pass must have run on the same state.
     pub fn momentum(&mut self, ps: &mut Particles, nb: &Neighbours) {
         self.eos_pass(ps);
-        let visc = self.viscous();
-        let lans = self.model.lans.is_some();
-        let av = self.model.artificial_viscosity.is_some();
-        with_kernel!(self, k => match (visc, lans, av) {
-            (false, false, false) => momentum::<_, false, false, false>(&k, self, ps, nb),
-            (true, false, false) => momentum::<_, true, false, false>(&k, self, ps, nb),
-            (false, true, false) => momentum::<_, false, true, false>(&k, self, ps, nb),
-            (true, true, false) => momentum::<_, true, true, false>(&k, self, ps, nb),
-            (false, false, true) => momentum::<_, false, false, true>(&k, self, ps, nb),
-            (true, false, true) => momentum::<_, true, false, true>(&k, self, ps, nb),
-            (false, true, true) => momentum::<_, false, true, true>(&k, self, ps, nb),
-            (true, true, true) => momentum::<_, true, true, true>(&k, self, ps, nb),
+        let scheme = self.scheme;
+        momentum_terms!(scheme, |terms| {
+            with_kernel!(self, k => momentum(&k, terms, self, ps, nb))
         })
     }
 
-    /// V_b = m_b / rho_b of every particle at the current densities.
-    /// Writes the per-particle arrays the passes carry from one step to
+    /// Writes the per-particle arrays the terms carry from one step to
     /// the next into a checkpoint.
     pub fn save(&self, e: &mut crate::checkpoint::Encoder) {
-        e.f64s(&self.p_rho2);
-        e.f64s(&self.volume);
-        e.vectors(&self.ubar);
-        e.vectors(&self.drift_correction);
+        self.state.save(e);
     }
 
-    /// Reads back what `save` wrote.
-    pub fn restore(&mut self, d: &mut crate::checkpoint::Decoder) -> Result<(), String> {
-        self.p_rho2 = d.f64s(None)?;
-        self.volume = d.f64s(None)?;
-        self.ubar = d.vectors(None)?;
-        self.drift_correction = d.vectors(None)?;
+    /// Reads back what `save` wrote, for `n` particles.
+    pub fn restore(&mut self, d: &mut crate::checkpoint::Decoder, n: usize) -> Result<(), String> {
+        self.state = TermState::restore(d, n, true)?;
         Ok(())
     }
 
+    /// V_b = m_b / rho_b of every particle at the current densities.
     fn refresh_volume(&mut self, ps: &Particles) {
         self.volume.resize(ps.len(), 0.0);
         self.volume
@@ -249,7 +226,7 @@ impl Pipeline {
             .for_each(|(v, (m, r))| *v = m / r);
     }
 
-    /// Pass 1: the equation of state (method.md eq. 8, or Tait).
+    /// Pass 1: the equation of state (docs/method.md eq. 8, or Tait).
     pub fn eos_pass(&mut self, ps: &mut Particles) {
         let (rho0, c) = (self.rho0, self.c);
         self.p_rho2.resize(ps.len(), 0.0);
@@ -266,67 +243,83 @@ impl Pipeline {
             }),
         }
     }
+
+    /// The arrays the pair terms read.
+    fn fields<'a>(&'a self, ps: &'a Particles) -> Fields<'a> {
+        Fields {
+            pos: &ps.pos,
+            vel: &ps.vel_half,
+            rho: &ps.rho,
+            mass: &ps.mass,
+            kind: &ps.kind,
+            p_rho2: &self.p_rho2,
+            volume: &self.volume,
+            ubar: &self.ubar,
+        }
+    }
 }
 
-/// The continuity pass (method.md eq. 6), for every particle a (walls too:
-/// dynamic boundary particles evolve their density):
-///   drho_a = sum_b m_b u_ab . grad_a W_ab
-///            + [DIFFUSION, a fluid] delta h c sum_{b fluid} V_b psi_ab . grad_a W_ab
-/// (the second sum is delta-SPH, see `physics::diffusion`).
-/// The self pair contributes nothing (u_aa = 0, rho_a - rho_a = 0) and is
-/// not skipped.
-fn continuity<K: Kernel, const DIFFUSION: bool>(
+/// Whether any of `terms` reads V_b.
+fn reads_volume<Q, T: PairTerm<Q>>(_terms: &T) -> bool {
+    T::READS_VOLUME
+}
+
+/// Particle a's values for the pair terms.
+#[inline(always)]
+fn own(f: &Fields, p_rho2: f64, a: usize) -> Own {
+    Own {
+        a,
+        u: f.vel[a],
+        rho: f.rho[a],
+        p_rho2,
+        fluid: (f.kind[a] == Kind::Fluid) as i32 as f64,
+    }
+}
+
+/// The continuity pass (docs/method.md eq. 6), for every particle a (walls
+/// too: dynamic boundary particles evolve their density):
+///   drho_a = sum_b [terms](a, b)
+/// with the terms of the scheme: eq. 6 and, if the model has it,
+/// delta-SPH (`physics::diffusion`). The self pair contributes nothing
+/// (u_aa = 0, rho_a - rho_a = 0) and is not skipped.
+fn continuity<K: Kernel, T: PairTerm<f64>>(
     k: &K,
+    terms: T,
     pl: &Pipeline,
     ps: &mut Particles,
     nb: &Neighbours,
 ) {
-    let eta2 = 0.01 * pl.h * pl.h;
-    let (pos, vel, mass, rho, kind) = (&ps.pos, &ps.vel_half, &ps.mass, &ps.rho, &ps.kind);
-    let volume = &pl.volume;
-    let (delta_hc, hydro) = match pl.model.density_diffusion {
-        Some(d) => (
-            d.delta * pl.h * pl.c,
-            match d.scheme {
-                DiffusionScheme::Molteni => 0.0,
-                DiffusionScheme::Fourtakas => pl.rho0 / (pl.c * pl.c),
-            },
-        ),
-        None => (0.0, 0.0),
-    };
-    let g = pl.gravity;
-    ps.drho
-        .par_iter_mut()
+    let mut drho = std::mem::take(&mut ps.drho);
+    let f = pl.fields(ps);
+    drho.par_iter_mut()
         .enumerate()
         .with_min_len(CHUNK)
         .for_each(|(a, drho)| {
-            let (va, rho_a) = (vel[a], rho[a]);
+            let own = own(&f, 0.0, a);
             let mut sum = 0.0;
-            let mut diff = 0.0;
+            let mut s = T::Sum::default();
             nb.for_each_with(
                 a,
-                pos,
+                f.pos,
                 #[inline(always)]
                 |r2| k.grad_factor_sq(r2),
                 #[inline(always)]
-                |b, r_ab, r2, f| {
-                    let grad = r_ab * f;
-                    sum += continuity::density_rate(mass[b], &(va - vel[b]), &grad);
-                    if DIFFUSION {
-                        let fluid_b = (kind[b] == Kind::Fluid) as i32 as f64;
-                        diff += fluid_b
-                            * diffusion::density_diffusion(
-                                volume[b], rho_a, rho[b], hydro, &g, &r_ab, r2, eta2, &grad,
-                            );
-                    }
+                |b, r_ab, r2, g| {
+                    let p = Pair {
+                        b,
+                        r_ab,
+                        r2,
+                        u_ab: own.u - f.vel[b],
+                        grad: r_ab * g,
+                        w: 0.0,
+                    };
+                    terms.pair(&f, &own, &p, &mut sum, &mut s);
                 },
             );
-            if DIFFUSION {
-                let fluid_a = (kind[a] == Kind::Fluid) as i32 as f64;
-                sum += fluid_a * delta_hc * diff;
-            }
+            terms.finish(&f, &own, &mut sum, s);
             *drho = sum;
         });
+    ps.drho = drho;
 }
 
 /// The filter pass, for every particle a (walls at rest and body
@@ -335,129 +328,103 @@ fn continuity<K: Kernel, const DIFFUSION: bool>(
 ///   xsph_a = epsilon sum_b m_b / rho_bar_ab (u_b - u_a) W_ab       [XSPH]
 /// and the drift correction (ubar_a - u_a if particles move with ubar)
 /// + xsph_a. The self pair is included (W_aa > 0).
-fn filter<K: Kernel, const XSPH: bool>(
+fn filter<K: Kernel, T: PairTerm<Filtered>>(
     k: &K,
+    terms: T,
     pl: &Pipeline,
     ps: &Particles,
     nb: &Neighbours,
     ubar: &mut [Vector],
     corr: &mut [Vector],
 ) {
-    let (pos, vel, mass, rho) = (&ps.pos, &ps.vel_half, &ps.mass, &ps.rho);
-    let volume = &pl.volume;
-    let shepard = pl.model.lans.is_some_and(|l| l.shepard);
-    let advect_ubar = (pl.model.lans.is_some_and(|l| l.advect == Advect::Ubar)) as i32 as f64;
-    let epsilon = pl.model.xsph.unwrap_or(0.0);
+    let f = pl.fields(ps);
     ubar.par_iter_mut()
         .zip(corr.par_iter_mut())
         .enumerate()
         .with_min_len(CHUNK)
         .for_each(|(a, (ubar_a, corr_a))| {
-            let (ua, rho_a) = (vel[a], rho[a]);
-            let mut sum = Vector::zeros();
-            let mut weight = 0.0;
-            let mut xsph = Vector::zeros();
+            let own = own(&f, 0.0, a);
+            let mut q = Filtered::default();
+            let mut s = T::Sum::default();
             nb.for_each_with(
                 a,
-                pos,
+                f.pos,
                 #[inline(always)]
                 |r2| k.w_sq(r2),
                 #[inline(always)]
-                |b, _r_ab, _r2, w| {
-                    let (su, sw) = lans::filter(volume[b], &vel[b], w);
-                    sum += su;
-                    weight += sw;
-                    if XSPH {
-                        xsph += lans::xsph(mass[b], rho_a, rho[b], &(vel[b] - ua), w);
-                    }
+                |b, r_ab, r2, w| {
+                    let p = Pair {
+                        b,
+                        r_ab,
+                        r2,
+                        u_ab: Vector::zeros(),
+                        grad: Vector::zeros(),
+                        w,
+                    };
+                    terms.pair(&f, &own, &p, &mut q, &mut s);
                 },
             );
-            // The self pair makes weight > 0.
-            *ubar_a = if shepard { sum / weight } else { sum };
-            *corr_a = (*ubar_a - ua) * advect_ubar;
-            if XSPH {
-                *corr_a += xsph * epsilon;
-            }
+            terms.finish(&f, &own, &mut q, s);
+            *ubar_a = q.ubar;
+            *corr_a = q.correction;
         });
 }
 
-/// The momentum pass (method.md eq. 7), for every fluid and body particle a:
+/// The momentum pass (docs/method.md eq. 7), for every fluid and body particle a:
 ///   acc_a = g [a is fluid] - sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab
 ///           + [VISCOUS] sum_b 2 mu m_b (r_ab . grad_a W_ab) / (rho_a rho_b (r_ab^2 + 0.01 h^2)) u_ab
 ///           + [AV] sum_b -m_b Pi_ab grad_a W_ab                     (Monaghan 1992)
 ///           + [LANS] sum_b V_b [1/2 |ubar_b|^2 - u_a . ubar_b] grad_a W_ab   (eq. 17)
 ///             (difference form: less [..]_a sum_b V_b grad_a W_ab)
-/// For a body particle the sum runs over fluid and wall neighbours only,
-/// without gravity: f_a of method.md §4, summed into the body's force.
-/// Wall particles never move: their acceleration is not computed (left 0).
-/// The self pair contributes nothing (grad W = 0 at r = 0) and is not skipped.
-fn momentum<K: Kernel, const VISCOUS: bool, const LANS: bool, const AV: bool>(
+/// with the terms of the scheme. For a body particle the sum runs over
+/// fluid and wall neighbours only, without gravity: f_a of docs/method.md
+/// §4, summed into the body's force. Particles the boundary model holds
+/// fixed (walls) get no acceleration (left 0). The self pair contributes
+/// nothing (grad W = 0 at r = 0) and is not skipped.
+fn momentum<K: Kernel, T: PairTerm<Vector>>(
     k: &K,
+    terms: T,
     pl: &Pipeline,
     ps: &mut Particles,
     nb: &Neighbours,
 ) {
-    let eta2 = 0.01 * pl.h * pl.h;
-    let (mu, g) = (pl.mu, pl.gravity);
-    let alpha_c_h = pl.model.artificial_viscosity.unwrap_or(0.0) * pl.c * pl.h;
-    let difference = (pl
-        .model
-        .lans
-        .is_some_and(|l| l.form == LansForm::Difference)) as i32 as f64;
-    let (pos, vel, rho, mass, kind) = (&ps.pos, &ps.vel_half, &ps.rho, &ps.mass, &ps.kind);
-    let p_rho2 = &pl.p_rho2;
-    let (ubar, volume) = (&pl.ubar, &pl.volume);
-    ps.acc
-        .par_iter_mut()
+    let mut acc = std::mem::take(&mut ps.acc);
+    let f = pl.fields(ps);
+    acc.par_iter_mut()
         .enumerate()
         .with_min_len(CHUNK)
         .for_each(|(a, acc)| {
-            if kind[a] == Kind::Wall {
+            if boundary::is_fixed(f.kind[a]) {
                 *acc = Vector::zeros();
                 return;
             }
-            let (va, rho_a, pa_rho2) = (vel[a], rho[a], p_rho2[a]);
-            // A body particle feels only fluid and walls (method.md §4).
-            let body_a = (kind[a] == Kind::Body) as i32 as f64;
+            let own = own(&f, f.p_rho2[a], a);
+            // A body particle feels only fluid and walls (docs/method.md §4).
+            let body_a = (f.kind[a] == Kind::Body) as i32 as f64;
             let mut sum = Vector::zeros();
-            let mut lans_sum = Vector::zeros();
-            let mut grad_one = Vector::zeros();
+            let mut s = T::Sum::default();
             nb.for_each_with(
                 a,
-                pos,
+                f.pos,
                 #[inline(always)]
                 |r2| k.grad_factor_sq(r2),
                 #[inline(always)]
-                |b, r_ab, r2, f| {
+                |b, r_ab, r2, g| {
                     // Every term below carries grad W: zero for a body-body pair.
-                    let keep = 1.0 - body_a * ((kind[b] == Kind::Body) as i32 as f64);
-                    let grad = r_ab * (keep * f);
-                    let m_b = mass[b];
-                    sum += momentum::pressure(m_b, pa_rho2, p_rho2[b], &grad);
-                    let u_ab = va - vel[b];
-                    if VISCOUS {
-                        sum += momentum::viscosity(
-                            mu, m_b, rho_a, rho[b], &r_ab, r2, eta2, &grad, &u_ab,
-                        );
-                    }
-                    if AV {
-                        sum += momentum::artificial_viscosity(
-                            alpha_c_h, m_b, rho_a, rho[b], &r_ab, r2, eta2, &grad, &u_ab,
-                        );
-                    }
-                    if LANS {
-                        let (t, one) = lans::term(volume[b], &va, &ubar[b], &grad);
-                        lans_sum += t;
-                        grad_one += one;
-                    }
+                    let keep = 1.0 - body_a * ((f.kind[b] == Kind::Body) as i32 as f64);
+                    let p = Pair {
+                        b,
+                        r_ab,
+                        r2,
+                        u_ab: own.u - f.vel[b],
+                        grad: r_ab * (keep * g),
+                        w: 0.0,
+                    };
+                    terms.pair(&f, &own, &p, &mut sum, &mut s);
                 },
             );
-            if LANS {
-                sum += lans_sum - grad_one * (difference * lans::bracket(&va, &ubar[a]));
-            }
-            if kind[a] == Kind::Fluid {
-                sum += g;
-            }
+            terms.finish(&f, &own, &mut sum, s);
             *acc = sum;
         });
+    ps.acc = acc;
 }

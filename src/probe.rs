@@ -35,13 +35,14 @@ pub fn sample(scene: &Scene, sim: &Simulation) -> Vec<f64> {
 
 fn measure(scene: &Scene, sim: &Simulation, probe: &Probe) -> f64 {
     let ps = &sim.particles;
-    let half = 0.5 * scene.dx;
+    let dx = sim.resolution.dx;
+    let half = 0.5 * dx;
     let fluid = || (0..ps.len()).filter(|&i| ps.kind[i] == Kind::Fluid);
     let (x0, y0) = scene.tank.as_ref().map_or((0.0, 0.0), |t| (t.x0, t.y0));
     match probe {
         Probe::Front => fluid().map(|i| ps.pos[i].x + half - x0).fold(0.0, f64::max),
         Probe::ColumnHeight => fluid()
-            .filter(|&i| ps.pos[i].x < x0 + scene.dx)
+            .filter(|&i| ps.pos[i].x < x0 + dx)
             .map(|i| ps.pos[i].y + half - y0)
             .fold(0.0, f64::max),
         Probe::PenetrationDepth => {
@@ -59,7 +60,7 @@ fn measure(scene: &Scene, sim: &Simulation, probe: &Probe) -> f64 {
 /// no fluid within the kernel's support is dry: gauge pressure 0.
 pub fn pressure_at(scene: &Scene, sim: &Simulation, x: Vector) -> f64 {
     let ps = &sim.particles;
-    let (kernel, h) = (scene.kernel, scene.h());
+    let (kernel, h) = (scene.kernel, sim.pipeline.h);
     let support = sim.pipeline.support();
     let (mut num, mut den) = (0.0, 0.0);
     for range in sim.neighbours.grid.candidates_of_point(&x) {

@@ -41,16 +41,17 @@ pub fn particles(scene: &Scene) -> Particles {
         let p = f.rho0 * g * (surface - y).max(0.0);
         f.eos.density(p, f.rho0, f.c)
     };
+    let dx = scene.resolution().dx;
     let mut ps = Particles::default();
     let bodies = bodies(scene);
     let mut jitter = scene.jitter.map(|(fraction, seed)| {
         let mut random = SplitMix(seed);
-        let amplitude = fraction * scene.dx;
+        let amplitude = fraction * dx;
         move || Vector::new(random.symmetric(), random.symmetric()) * amplitude
     });
     for b in &scene.blocks {
-        let nx = (((b.x1 - b.x0) / scene.dx).round() as usize).max(1);
-        let ny = (((b.y1 - b.y0) / scene.dx).round() as usize).max(1);
+        let nx = (((b.x1 - b.x0) / dx).round() as usize).max(1);
+        let ny = (((b.y1 - b.y0) / dx).round() as usize).max(1);
         let (sx, sy) = ((b.x1 - b.x0) / nx as f64, (b.y1 - b.y0) / ny as f64);
         for j in 0..ny {
             let y = b.y0 + (j as f64 + 0.5) * sy;
@@ -61,7 +62,7 @@ pub fn particles(scene: &Scene) -> Particles {
                     Some(offset) => site + offset(),
                     None => site,
                 };
-                if !inside_body(&bodies, &x, 0.5 * scene.dx) {
+                if !inside_body(&bodies, &x, 0.5 * dx) {
                     ps.push(Kind::Fluid, x, rho, rho * sx * sy);
                 }
             }
@@ -69,7 +70,7 @@ pub fn particles(scene: &Scene) -> Particles {
     }
     // Walls and bodies carry the hydrostatic pressure of the water beside
     // or above them: the highest surface of a block within a wall's reach.
-    let reach = boundary::LAYERS as f64 * scene.dx;
+    let reach = boundary::LAYERS as f64 * dx;
     let ambient = |x: &Vector| {
         let surface = scene
             .blocks
@@ -85,14 +86,14 @@ pub fn particles(scene: &Scene) -> Particles {
     };
     if let Some(t) = &scene.tank {
         let origin = Vector::new(t.x0, t.y0);
-        for (x, area) in boundary::tank_walls(t.width, t.height, scene.dx) {
+        for (x, area) in boundary::tank_walls(t.width, t.height, dx) {
             let x = x + origin;
             let rho = ambient(&x);
             ps.push(Kind::Wall, x, rho, rho * area);
         }
     }
     for (k, body) in bodies.iter().enumerate() {
-        for (local, area) in body.shape.layout(scene.dx) {
+        for (local, area) in body.shape.layout(dx) {
             let r = body.rotate(&local);
             let x = body.centre + r;
             let rho = ambient(&x);

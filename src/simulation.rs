@@ -65,6 +65,8 @@ pub struct Simulation {
     /// For each body, the largest distance of its particles from its centre (m).
     body_reach: Vec<f64>,
     pub pipeline: Pipeline,
+    /// dx, h, the kernel support and the default skin of the scene.
+    pub resolution: crate::kernel::Resolution,
     /// Simulated time since the start (s).
     pub t: f64,
     pub steps: u64,
@@ -124,7 +126,8 @@ impl Simulation {
             particles,
             bodies,
             neighbours: Neighbours::default(),
-            skin: scene.run.skin_over_h * scene.h(),
+            skin: scene.resolution().skin,
+            resolution: scene.resolution(),
             list_skin: 0.0,
             moved: 0.0,
             rebuilds: 0,
@@ -205,11 +208,11 @@ impl Simulation {
                 sim.bodies.len()
             ));
         }
-        sim.particles = Particles::restore(d, n)?;
+        sim.particles = Particles::restore(d, n, false)?;
         for b in &mut sim.bodies {
             b.restore(d)?;
         }
-        sim.pipeline.restore(d)?;
+        sim.pipeline.restore(d, n)?;
         sim.built_on = d.vectors(Some(n))?;
         sim.skin = d.f64()?;
         sim.list_skin = d.f64()?;
@@ -239,7 +242,7 @@ impl Simulation {
         };
         sim.accounting.datum = d.f64()?;
         sim.energy0 = d.f64()?;
-        let radius = sim.pipeline.support() + sim.list_skin;
+        let radius = sim.resolution.support + sim.list_skin;
         let (grid, order) = crate::neighbours::Grid::build(&sim.built_on, radius);
         if order.iter().enumerate().any(|(i, &o)| o as usize != i) {
             return Err("its neighbour-list positions are not in cell order".into());
@@ -256,13 +259,10 @@ impl Simulation {
     /// skin/2 each.
     fn rebuild(&mut self, skin: f64) {
         let t0 = Instant::now();
-        let radius = self.pipeline.support() + skin;
+        let radius = self.resolution.support + skin;
         let order = self.neighbours.rebuild(&mut self.particles, radius);
         self.built_on.clone_from(&self.particles.pos);
-        // (Empty before the first filter pass.)
-        if self.pipeline.model.drift_correction() && !self.pipeline.drift_correction.is_empty() {
-            crate::particles::reorder(&mut self.pipeline.drift_correction, &order);
-        }
+        self.pipeline.state.permute(&order);
         self.list_skin = skin;
         self.moved = 0.0;
         self.rebuilds += 1;
@@ -316,9 +316,7 @@ impl Simulation {
     /// Drifts the fluid by tau, with the model's drift correction if it has
     /// one; returns the largest corrected drift speed (0 without one).
     fn drift_fluid(&mut self, tau: f64) -> f64 {
-        // (Empty before the first filter pass.)
-        if self.pipeline.model.drift_correction() && !self.pipeline.drift_correction.is_empty() {
-            let c = &self.pipeline.drift_correction;
+        if let Some(c) = self.pipeline.drift_correction() {
             integrator::drift_corrected(&mut self.particles, c, tau)
         } else {
             integrator::drift(&mut self.particles, tau);

@@ -311,7 +311,7 @@ fn the_momentum_pass_is_eq_7_and_with_lans_eq_7_plus_eq_17() {
 fn ns_runs_no_filter_pass() {
     let mut sim = square(r#"model("ns");"#);
     sim.step(1e-4).unwrap();
-    assert!(sim.pipeline.ubar.is_empty() && sim.pipeline.drift_correction.is_empty());
+    assert!(sim.pipeline.ubar.is_empty() && sim.pipeline.state.drift_correction.is_empty());
     assert_eq!(sim.timings.filter, std::time::Duration::ZERO);
     assert!(!sim.pipeline.terms().iter().any(|t| t.starts_with("lans")));
 }
@@ -393,6 +393,7 @@ fn xsph_corrects_nothing_in_uniform_flow_and_carries_no_momentum() {
     sim.pipeline.filter(&sim.particles, &sim.neighbours);
     let worst = sim
         .pipeline
+        .state
         .drift_correction
         .iter()
         .map(|d| d.norm())
@@ -403,7 +404,7 @@ fn xsph_corrects_nothing_in_uniform_flow_and_carries_no_momentum() {
     sim.pipeline.filter(&sim.particles, &sim.neighbours);
     let ps = &sim.particles;
     let (mut total, mut size) = (Vector::zeros(), 0.0);
-    for (d, m) in sim.pipeline.drift_correction.iter().zip(&ps.mass) {
+    for (d, m) in sim.pipeline.state.drift_correction.iter().zip(&ps.mass) {
         total += d * *m;
         size += d.norm() * m;
     }

@@ -7,9 +7,12 @@
 //! dP/drho = c^2 at rho0; exact for the linear law of eq. 8) taken out,
 //! so that still water keeps its stratification. The sum runs over fluid
 //! pairs only: dynamic boundary particles keep the density their own
-//! continuity gives them.
+//! continuity gives them. (docs/method.md §7.)
 
+use super::{Fields, Own, Pair, PairTerm};
 use crate::dim::Vector;
+use crate::model::DiffusionScheme;
+use crate::particles::Kind;
 
 /// The summand for one pair, without delta h c: `hydro` is rho0/c^2 for
 /// Fourtakas and 0 for Molteni, `g` gravity.
@@ -28,4 +31,65 @@ pub fn density_diffusion(
 ) -> f64 {
     let dynamic = (rho_a - rho_b) - hydro * g.dot(r_ab);
     2.0 * v_b * dynamic * r_ab.dot(grad_w) / (r2 + eta2)
+}
+
+/// The delta-SPH term of the continuity pass, with its constants.
+#[derive(Clone, Copy, Debug)]
+pub struct DensityDiffusion {
+    pub scheme: DiffusionScheme,
+    /// delta h c.
+    pub delta_hc: f64,
+    /// rho0 / c^2 (Fourtakas) or 0 (Molteni).
+    pub hydro: f64,
+    pub g: Vector,
+    /// 0.01 h^2.
+    pub eta2: f64,
+}
+
+impl DensityDiffusion {
+    pub fn new(d: crate::model::DensityDiffusion, h: f64, rho0: f64, c: f64, g: Vector) -> Self {
+        DensityDiffusion {
+            scheme: d.scheme,
+            delta_hc: d.delta * h * c,
+            hydro: match d.scheme {
+                DiffusionScheme::Molteni => 0.0,
+                DiffusionScheme::Fourtakas => rho0 / (c * c),
+            },
+            g,
+            eta2: 0.01 * h * h,
+        }
+    }
+}
+
+impl PairTerm<f64> for DensityDiffusion {
+    /// sum_{b fluid} V_b psi_ab . grad_a W_ab.
+    type Sum = f64;
+    const READS_VOLUME: bool = true;
+    fn names(&self, out: &mut Vec<&'static str>) {
+        out.push(match self.scheme {
+            DiffusionScheme::Molteni => "density_diffusion_molteni",
+            DiffusionScheme::Fourtakas => "density_diffusion_fourtakas",
+        });
+    }
+    #[inline(always)]
+    fn pair(&self, f: &Fields, a: &Own, p: &Pair, _drho: &mut f64, diff: &mut f64) {
+        let b = p.b;
+        let fluid_b = (f.kind[b] == Kind::Fluid) as i32 as f64;
+        *diff += fluid_b
+            * density_diffusion(
+                f.volume[b],
+                a.rho,
+                f.rho[b],
+                self.hydro,
+                &self.g,
+                &p.r_ab,
+                p.r2,
+                self.eta2,
+                &p.grad,
+            );
+    }
+    #[inline(always)]
+    fn finish(&self, _f: &Fields, a: &Own, drho: &mut f64, diff: f64) {
+        *drho += a.fluid * self.delta_hc * diff;
+    }
 }

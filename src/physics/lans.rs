@@ -1,4 +1,4 @@
-//! The LANS-alpha terms of the seed (method.md §2), with alpha = 0.
+//! The LANS-alpha terms of the seed (docs/method.md §2), with alpha = 0.
 //!
 //! Filtered velocity (eq. 15), the filter kernel G taken equal to W:
 //!   ubar_a = sum_b V_b u_b W_ab,        V_b = m_b / rho_b, b = a included,
@@ -12,7 +12,9 @@
 //! sum_b V_b grad_a W_ab, the gradient of one, which vanishes in the
 //! interior of a full kernel support but not at a free surface.
 
+use super::{Fields, Own, Pair, PairTerm};
 use crate::dim::Vector;
+use crate::model::{Advect, Lans, LansForm};
 
 /// The filter summand of eq. 15 for one pair: V_b u_b W_ab, and the
 /// Shepard weight V_b W_ab.
@@ -38,9 +40,111 @@ pub fn term(v_b: f64, u_a: &Vector, ubar_b: &Vector, grad_w: &Vector) -> (Vector
     (vg * bracket(u_a, ubar_b), vg)
 }
 
-/// XSPH (Monaghan 1989) summand for one pair, without its epsilon:
-/// m_b / rho_bar_ab (u_b - u_a) W_ab, rho_bar_ab = (rho_a + rho_b)/2.
-#[inline(always)]
-pub fn xsph(m_b: f64, rho_a: f64, rho_b: f64, u_ba: &Vector, w: f64) -> Vector {
-    u_ba * (2.0 * m_b * w / (rho_a + rho_b))
+/// What the filter pass computes for a particle.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Filtered {
+    /// sum_b V_b u_b W_ab and sum_b V_b W_ab (eq. 15).
+    pub sum: Vector,
+    pub weight: f64,
+    /// ubar_a.
+    pub ubar: Vector,
+    /// What the particle's drift adds to its velocity (ubar - u when
+    /// particles move with ubar; the XSPH correction adds to it).
+    pub correction: Vector,
+}
+
+/// The velocity filter of eq. 15, the first term of the filter pass
+/// (which LANS and XSPH both run). The self pair is included (W_aa > 0).
+#[derive(Clone, Copy, Debug)]
+pub struct Filter {
+    /// The LANS options (`None`: the pass runs for XSPH alone).
+    pub lans: Option<Lans>,
+    /// Divide by the sum of weights.
+    pub shepard: bool,
+    /// 1 when particles move with ubar, else 0.
+    pub advect_ubar: f64,
+}
+
+impl Filter {
+    pub fn new(lans: Option<Lans>) -> Self {
+        Filter {
+            lans,
+            shepard: lans.is_some_and(|l| l.shepard),
+            advect_ubar: (lans.is_some_and(|l| l.advect == Advect::Ubar)) as i32 as f64,
+        }
+    }
+}
+
+impl PairTerm<Filtered> for Filter {
+    type Sum = ();
+    const READS_VOLUME: bool = true;
+    fn names(&self, out: &mut Vec<&'static str>) {
+        if self.lans.is_some() {
+            out.push("lans_filter");
+            if self.shepard {
+                out.push("lans_shepard");
+            }
+        }
+    }
+    #[inline(always)]
+    fn pair(&self, f: &Fields, _a: &Own, p: &Pair, q: &mut Filtered, _s: &mut ()) {
+        let (su, sw) = filter(f.volume[p.b], &f.vel[p.b], p.w);
+        q.sum += su;
+        q.weight += sw;
+    }
+    #[inline(always)]
+    fn finish(&self, _f: &Fields, a: &Own, q: &mut Filtered, _s: ()) {
+        // The self pair makes weight > 0.
+        q.ubar = if self.shepard {
+            q.sum / q.weight
+        } else {
+            q.sum
+        };
+        q.correction = (q.ubar - a.u) * self.advect_ubar;
+    }
+}
+
+/// The LANS extra acceleration of eq. 17, in the paper or the difference
+/// form; reads the filter pass's ubar.
+#[derive(Clone, Copy, Debug)]
+pub struct LansTerm {
+    pub lans: Lans,
+    /// 1 for the difference form, 0 for the paper form.
+    pub difference: f64,
+}
+
+impl LansTerm {
+    pub fn new(lans: Lans) -> Self {
+        LansTerm {
+            lans,
+            difference: (lans.form == LansForm::Difference) as i32 as f64,
+        }
+    }
+}
+
+impl PairTerm<Vector> for LansTerm {
+    /// sum_b V_b [..]_b grad_a W_ab and sum_b V_b grad_a W_ab.
+    type Sum = (Vector, Vector);
+    const READS_VOLUME: bool = true;
+    fn names(&self, out: &mut Vec<&'static str>) {
+        out.push("lans_term");
+        out.push(match self.lans.form {
+            LansForm::Paper => "lans_paper_form",
+            LansForm::Difference => "lans_difference_form",
+        });
+        if self.lans.advect == Advect::Ubar {
+            out.push("advect_ubar");
+        }
+    }
+    #[inline(always)]
+    fn pair(&self, f: &Fields, a: &Own, p: &Pair, _acc: &mut Vector, s: &mut (Vector, Vector)) {
+        let (t, one) = term(f.volume[p.b], &a.u, &f.ubar[p.b], &p.grad);
+        s.0 += t;
+        s.1 += one;
+    }
+    #[inline(always)]
+    fn finish(&self, f: &Fields, a: &Own, acc: &mut Vector, s: (Vector, Vector)) {
+        let (lans_sum, grad_one) = s;
+        *acc += lans_sum - grad_one * (self.difference * bracket(&a.u, &f.ubar[a.a]));
+    }
 }

@@ -1,11 +1,142 @@
 //! The terms of the governing equations, one file per term.
 //!
-//! Each pair term is a small function of one particle pair (a, b), written
-//! as the summand of its equation in `method.md`; the passes in
-//! `crate::pipeline` sum them over neighbours.
+//! A term is a type holding its constants, with a pair function written as
+//! the summand of its equation in `docs/method.md` and the names it reports
+//! in `summary.json` `terms`. A pass of `crate::pipeline` sums the terms the
+//! scene switched on over every particle's neighbours; which terms those
+//! are is decided once, in [`scheme`], and each pass is compiled for the
+//! very set of terms it runs ([`with_terms!`]): no test per pair for an
+//! absent term, no dynamic dispatch.
+//!
+//! A pair function reads particle a's values from [`Own`] (gathered once
+//! per particle), the pair's geometry and kernel from [`Pair`] and b's
+//! values from [`Fields`] at index `p.b`; it is branch-free arithmetic on
+//! those values, so a pass can evaluate it for several neighbours at a
+//! time by gathering them into lanes.
+//!
+//! Adding a term: one new file here with its type and `PairTerm` impl, and
+//! one line in `scheme.rs` where the scheme is assembled.
 
+use crate::dim::Vector;
+use crate::particles::Kind;
+
+pub mod artificial_viscosity;
 pub mod continuity;
 pub mod diffusion;
 pub mod eos;
+pub mod gravity;
 pub mod lans;
-pub mod momentum;
+pub mod pressure;
+pub mod scheme;
+pub mod viscosity;
+pub mod xsph;
+
+/// The arrays a pair function may read for a neighbour b.
+#[derive(Clone, Copy)]
+pub struct Fields<'a> {
+    pub pos: &'a [Vector],
+    /// The velocities the passes see (the leapfrog's half-step velocity).
+    pub vel: &'a [Vector],
+    pub rho: &'a [f64],
+    pub mass: &'a [f64],
+    pub kind: &'a [Kind],
+    /// P / rho^2, written by the equation-of-state pass.
+    pub p_rho2: &'a [f64],
+    /// V = m / rho, refreshed before a pass whose terms read it.
+    pub volume: &'a [f64],
+    /// The filtered velocity ubar (eq. 15), written by the filter pass.
+    pub ubar: &'a [Vector],
+}
+
+/// Particle a's values, read once per particle.
+#[derive(Clone, Copy, Debug)]
+pub struct Own {
+    pub a: usize,
+    pub u: Vector,
+    pub rho: f64,
+    pub p_rho2: f64,
+    /// 1 for a fluid particle, 0 otherwise (a multiplier, not a branch).
+    pub fluid: f64,
+}
+
+/// One neighbour pair (a, b) as a pass sees it.
+#[derive(Clone, Copy, Debug)]
+pub struct Pair {
+    pub b: usize,
+    /// r_ab = r_a - r_b and its square.
+    pub r_ab: Vector,
+    pub r2: f64,
+    /// u_ab = u_a - u_b.
+    pub u_ab: Vector,
+    /// grad_a W_ab (the momentum pass zeroes it for a body-body pair).
+    pub grad: Vector,
+    /// W_ab (the filter pass; zero in the others).
+    pub w: f64,
+}
+
+/// A term of a pass that accumulates a `Q` per particle (the density rate
+/// f64, the acceleration `Vector`, the filter's output).
+pub trait PairTerm<Q>: Copy + Send + Sync {
+    /// What the term sums apart from Q over the neighbours (`()` if it adds
+    /// straight into Q), for `finish` to combine.
+    type Sum: Copy + Default;
+    /// Whether the term reads V_b = m_b / rho_b (the pass refreshes it).
+    const READS_VOLUME: bool = false;
+    /// The names the term reports in `summary.json` `terms`.
+    fn names(&self, out: &mut Vec<&'static str>);
+    /// The pair's summand.
+    fn pair(&self, f: &Fields, a: &Own, p: &Pair, q: &mut Q, s: &mut Self::Sum);
+    /// After the neighbour sum: what the term adds to Q from its own sum.
+    #[inline(always)]
+    fn finish(&self, _f: &Fields, _a: &Own, _q: &mut Q, _s: Self::Sum) {}
+}
+
+/// No term.
+impl<Q> PairTerm<Q> for () {
+    type Sum = ();
+    fn names(&self, _out: &mut Vec<&'static str>) {}
+    #[inline(always)]
+    fn pair(&self, _f: &Fields, _a: &Own, _p: &Pair, _q: &mut Q, _s: &mut ()) {}
+}
+
+/// Two terms, in order: A's summand is added before B's, A finishes first.
+impl<Q, A: PairTerm<Q>, B: PairTerm<Q>> PairTerm<Q> for (A, B) {
+    type Sum = (A::Sum, B::Sum);
+    const READS_VOLUME: bool = A::READS_VOLUME || B::READS_VOLUME;
+    fn names(&self, out: &mut Vec<&'static str>) {
+        self.0.names(out);
+        self.1.names(out);
+    }
+    #[inline(always)]
+    fn pair(&self, f: &Fields, a: &Own, p: &Pair, q: &mut Q, s: &mut Self::Sum) {
+        self.0.pair(f, a, p, q, &mut s.0);
+        self.1.pair(f, a, p, q, &mut s.1);
+    }
+    #[inline(always)]
+    fn finish(&self, f: &Fields, a: &Own, q: &mut Q, s: Self::Sum) {
+        self.0.finish(f, a, q, s.0);
+        self.1.finish(f, a, q, s.1);
+    }
+}
+
+/// Runs `$body` with `$t` bound to the terms a pass runs: `$first`, then
+/// each `Option<term>` of the list that is `Some`, in order, as one value
+/// of a concrete type (nested pairs). The choice is made once per pass
+/// call; `$body` is compiled for each combination, so its loops hold only
+/// the terms present.
+#[macro_export]
+macro_rules! with_terms {
+    ($first:expr, [$($opt:expr),* $(,)?], |$t:ident| $body:expr) => {
+        $crate::with_terms!(@ $first; [$($opt),*]; $t; $body)
+    };
+    (@ $acc:expr; []; $t:ident; $body:expr) => {{
+        let $t = $acc;
+        $body
+    }};
+    (@ $acc:expr; [$opt:expr $(, $rest:expr)*]; $t:ident; $body:expr) => {
+        match $opt {
+            Some(term) => $crate::with_terms!(@ ($acc, term); [$($rest),*]; $t; $body),
+            None => $crate::with_terms!(@ $acc; [$($rest),*]; $t; $body),
+        }
+    };
+}

@@ -341,9 +341,14 @@ fn number_text(x: f64) -> String {
 }
 
 impl Scene {
+    /// dx, h, the kernel support and the neighbour skin, computed once.
+    pub fn resolution(&self) -> crate::kernel::Resolution {
+        crate::kernel::Resolution::new(self.kernel, self.dx, self.h_over_dx, self.run.skin_over_h)
+    }
+
     /// The smoothing length h (m).
     pub fn h(&self) -> f64 {
-        self.h_over_dx * self.dx
+        self.resolution().h
     }
 
     /// The box outside which a particle has escaped: [x0, y0, x1, y1].

@@ -1,4 +1,4 @@
-//! Fixed walls as dynamic boundary particles (method.md §3).
+//! The layout of a tank's wall particles (docs/method.md §3).
 //!
 //! A wall is three layers of particles filling the cells just behind the
 //! wall surface. In every interaction they count as fluid particles (their

@@ -1,0 +1,70 @@
+//! Monaghan's (1992) artificial viscosity, a stabiliser of the momentum
+//! equation (docs/method.md §7):
+//!
+//!   du_a/dt += sum_b -m_b Pi_ab grad_a W_ab
+
+use super::{Fields, Own, Pair, PairTerm};
+use crate::dim::Vector;
+
+/// Monaghan's (1992) artificial viscosity summand for one pair,
+/// -m_b Pi_ab grad_a W_ab with
+///   Pi_ab = -alpha c h mu_ab / rho_bar_ab,  mu_ab = min(u_ab . r_ab, 0) / (r_ab^2 + eta2),
+/// rho_bar_ab = (rho_a + rho_b)/2: it acts only between approaching
+/// particles (the min keeps the loop free of a branch).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn artificial_viscosity(
+    alpha_c_h: f64,
+    m_b: f64,
+    rho_a: f64,
+    rho_b: f64,
+    r_ab: &Vector,
+    r2: f64,
+    eta2: f64,
+    grad_w: &Vector,
+    u_ab: &Vector,
+) -> Vector {
+    let mu_ab = u_ab.dot(r_ab).min(0.0) / (r2 + eta2);
+    let pi_ab = -alpha_c_h * mu_ab * 2.0 / (rho_a + rho_b);
+    grad_w * (-m_b * pi_ab)
+}
+
+/// The artificial viscosity term with its coefficient.
+#[derive(Clone, Copy, Debug)]
+pub struct ArtificialViscosity {
+    /// alpha c h.
+    pub alpha_c_h: f64,
+    /// 0.01 h^2.
+    pub eta2: f64,
+}
+
+impl ArtificialViscosity {
+    pub fn new(alpha: f64, c: f64, h: f64) -> Self {
+        ArtificialViscosity {
+            alpha_c_h: alpha * c * h,
+            eta2: 0.01 * h * h,
+        }
+    }
+}
+
+impl PairTerm<Vector> for ArtificialViscosity {
+    type Sum = ();
+    fn names(&self, out: &mut Vec<&'static str>) {
+        out.push("artificial_viscosity");
+    }
+    #[inline(always)]
+    fn pair(&self, f: &Fields, a: &Own, p: &Pair, acc: &mut Vector, _s: &mut ()) {
+        let b = p.b;
+        *acc += artificial_viscosity(
+            self.alpha_c_h,
+            f.mass[b],
+            a.rho,
+            f.rho[b],
+            &p.r_ab,
+            p.r2,
+            self.eta2,
+            &p.grad,
+            &p.u_ab,
+        );
+    }
+}

@@ -1,0 +1,29 @@
+//! The pressure gradient of the momentum equation (docs/method.md eq. 7),
+//! in its symmetric form:
+//!
+//!   du_a/dt += - sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab
+
+use super::{Fields, Own, Pair, PairTerm};
+use crate::dim::Vector;
+
+/// The pressure summand of eq. 7 for one pair: -m_b (P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab.
+/// `pa_rho2` and `pb_rho2` are P/rho^2 of each particle.
+#[inline(always)]
+pub fn pressure(m_b: f64, pa_rho2: f64, pb_rho2: f64, grad_w: &Vector) -> Vector {
+    grad_w * (-m_b * (pa_rho2 + pb_rho2))
+}
+
+/// The pressure term (every scene has it).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Pressure;
+
+impl PairTerm<Vector> for Pressure {
+    type Sum = ();
+    fn names(&self, out: &mut Vec<&'static str>) {
+        out.push("pressure");
+    }
+    #[inline(always)]
+    fn pair(&self, f: &Fields, a: &Own, p: &Pair, acc: &mut Vector, _s: &mut ()) {
+        *acc += pressure(f.mass[p.b], a.p_rho2, f.p_rho2[p.b], &p.grad);
+    }
+}

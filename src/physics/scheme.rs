@@ -1,0 +1,105 @@
+//! The scheme: the terms a scene's model switched on, assembled once at
+//! setup, and the list of terms each pass sums (docs/method.md §1-2, §7).
+//!
+//! Every optional term is an `Option` field, built here from the scene in
+//! one line; the pass lists at the bottom name the terms each pass sums,
+//! in the order their summands are added. Adding a term is one new file in
+//! `src/physics/` and its line in each of the two places below.
+
+use super::artificial_viscosity::ArtificialViscosity;
+use super::diffusion::DensityDiffusion;
+use super::gravity::Gravity;
+use super::lans::{Filter, LansTerm};
+use super::viscosity::Viscosity;
+use super::xsph::Xsph;
+use super::PairTerm;
+use crate::dim::Vector;
+use crate::model::Model;
+
+/// Runs `$body` with `$t` bound to the terms of the continuity pass.
+macro_rules! continuity_terms {
+    ($s:expr, |$t:ident| $body:expr) => {
+        $crate::with_terms!(
+            $crate::physics::continuity::Continuity,
+            [$s.diffusion],
+            |$t| $body
+        )
+    };
+}
+
+/// Runs `$body` with `$t` bound to the terms of the filter pass (run only
+/// when `$s.filter` is set).
+macro_rules! filter_terms {
+    ($s:expr, |$t:ident| $body:expr) => {
+        $crate::with_terms!(
+            $s.filter
+                .unwrap_or($crate::physics::lans::Filter::new(None)),
+            [$s.xsph],
+            |$t| $body
+        )
+    };
+}
+
+/// Runs `$body` with `$t` bound to the terms of the momentum pass.
+macro_rules! momentum_terms {
+    ($s:expr, |$t:ident| $body:expr) => {
+        $crate::with_terms!(
+            $crate::physics::pressure::Pressure,
+            [$s.viscosity, $s.artificial_viscosity, $s.lans],
+            |terms| {
+                let $t = (terms, $s.gravity);
+                $body
+            }
+        )
+    };
+}
+
+/// The terms of a scene, with their constants.
+#[derive(Clone, Copy, Debug)]
+pub struct Scheme {
+    /// Continuity pass (eq. 6 is always there).
+    pub diffusion: Option<DensityDiffusion>,
+    /// Filter pass (LANS or XSPH): eq. 15, then XSPH.
+    pub filter: Option<Filter>,
+    pub xsph: Option<Xsph>,
+    /// Momentum pass (the pressure term is always there, gravity last).
+    pub viscosity: Option<Viscosity>,
+    pub artificial_viscosity: Option<ArtificialViscosity>,
+    pub lans: Option<LansTerm>,
+    pub gravity: Gravity,
+}
+
+impl Scheme {
+    /// The scheme of `model` for a fluid of reference density `rho0`,
+    /// sound speed `c`, viscosity `mu` and gravity `g`, at smoothing length `h`.
+    pub fn new(model: &Model, h: f64, rho0: f64, c: f64, mu: f64, g: Vector) -> Self {
+        Scheme {
+            diffusion: model
+                .density_diffusion
+                .map(|d| DensityDiffusion::new(d, h, rho0, c, g)),
+            filter: model.filter_pass().then(|| Filter::new(model.lans)),
+            xsph: model.xsph.map(|epsilon| Xsph { epsilon }),
+            viscosity: Viscosity::new(mu, h),
+            artificial_viscosity: model
+                .artificial_viscosity
+                .map(|alpha| ArtificialViscosity::new(alpha, c, h)),
+            lans: model.lans.map(LansTerm::new),
+            gravity: Gravity { g },
+        }
+    }
+
+    /// The names of the terms each pass sums, in pass order (`summary.json`
+    /// `terms`, and `check`).
+    pub fn names(&self) -> Vec<&'static str> {
+        let mut t = Vec::new();
+        continuity_terms!(self, |terms| terms.names(&mut t));
+        t.push("eos");
+        if self.filter.is_some() {
+            filter_terms!(self, |terms| terms.names(&mut t));
+        }
+        momentum_terms!(self, |terms| terms.names(&mut t));
+        t
+    }
+}
+
+pub(crate) use {continuity_terms, filter_terms, momentum_terms};
