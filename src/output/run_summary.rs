@@ -1,0 +1,112 @@
+//! The summary of a run (`summary.json`), built from the scene and the
+//! simulation's state when the run ends.
+
+use crate::output::summary::{Counts, ErrorEntry, Summary, TimeSplit};
+use crate::scene::Scene;
+use crate::simulation::Simulation;
+use std::time::Duration;
+
+/// How a run ended, beside the simulation's state: what its summary says
+/// that the simulation does not know.
+pub struct Ending {
+    pub status: &'static str,
+    pub reason: Option<String>,
+    pub errors: Vec<ErrorEntry>,
+    /// Wall time of every session of the run.
+    pub wall_seconds: f64,
+    /// Wall time spent writing outputs.
+    pub output_time: Duration,
+    pub max_density_deviation: f64,
+    pub checkpoints_written: u64,
+    pub resumed_from: Option<String>,
+    /// Every file written, in order.
+    pub outputs: Vec<String>,
+}
+
+/// The summary of a run of `scene` that ended in the state `sim`.
+pub fn finished(scene: &Scene, sim: &Simulation, end: Ending) -> Summary {
+    let (fluid, wall_n, body) = sim.particles.count_by_kind();
+    let timings = sim.timings;
+    let wall_seconds = end.wall_seconds;
+    let output_time = end.output_time;
+    Summary {
+        status: end.status.into(),
+        reason: end.reason,
+        steps: sim.steps,
+        wall_seconds,
+        simulated_seconds: sim.t,
+        particles: Counts {
+            fluid,
+            wall: wall_n,
+            body,
+        },
+        particle_steps_per_second: sim.particles.len() as f64 * sim.steps as f64
+            / wall_seconds.max(1e-9),
+        errors: end.errors,
+        t_final: scene.run.time_origin + sim.t,
+        dt_first: sim.dt_first,
+        dt_min: sim.dt_min,
+        dt_min_limit: sim.dt_min_limit.into(),
+        max_density_deviation: end.max_density_deviation,
+        time_split_seconds: TimeSplit {
+            neighbours: timings.neighbours.as_secs_f64(),
+            forces: (timings.continuity + timings.momentum + timings.filter).as_secs_f64(),
+            continuity: timings.continuity.as_secs_f64(),
+            momentum: timings.momentum.as_secs_f64(),
+            filter: timings.filter.as_secs_f64(),
+            integrate: timings.integrate.as_secs_f64(),
+            bodies: timings.bodies.as_secs_f64(),
+            health: timings.health.as_secs_f64(),
+            output: output_time.as_secs_f64(),
+        },
+        neighbour_builds: sim.rebuilds,
+        neighbours_per_particle: sim.neighbours.pairs() as f64 / sim.neighbours.len().max(1) as f64,
+        neighbour_list_bytes: sim.neighbours.bytes() as u64,
+        checkpoints_written: end.checkpoints_written,
+        resumed_from: end.resumed_from,
+        outputs: end.outputs,
+        ..blank(scene)
+    }
+}
+
+/// The summary of a run of `scene` that has not taken a step: what the
+/// scene says, every count and time zero.
+pub fn blank(scene: &Scene) -> Summary {
+    Summary {
+        scene: scene.name.clone(),
+        scene_file: scene.file.display().to_string(),
+        status: String::new(),
+        reason: None,
+        steps: 0,
+        wall_seconds: 0.0,
+        simulated_seconds: 0.0,
+        particles: Counts::default(),
+        particle_steps_per_second: 0.0,
+        model: scene.model.label(),
+        terms: crate::pipeline::Pipeline::new(scene)
+            .terms()
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+        params: scene.params.to_json(),
+        errors: Vec::new(),
+        t_final: scene.run.time_origin,
+        threads: rayon::current_num_threads(),
+        kernel: scene.kernel.name().into(),
+        dx: scene.dx,
+        h: scene.h(),
+        sound_speed: scene.fluid.c,
+        dt_first: 0.0,
+        dt_min: 0.0,
+        dt_min_limit: String::new(),
+        max_density_deviation: 0.0,
+        time_split_seconds: TimeSplit::default(),
+        neighbour_builds: 0,
+        neighbours_per_particle: 0.0,
+        neighbour_list_bytes: 0,
+        checkpoints_written: 0,
+        resumed_from: None,
+        outputs: Vec::new(),
+        warnings: scene.warnings(),
+    }
+}

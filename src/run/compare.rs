@@ -1,0 +1,171 @@
+//! A run against the scene's reference data: its errors and the
+//! comparison plots.
+
+use crate::error::Error;
+use crate::output::plot;
+use crate::output::series::SeriesWriter;
+use crate::output::summary::ErrorEntry;
+use crate::reference::Reference;
+use crate::scene::Scene;
+use std::path::Path;
+
+/// A run's series column by name, as (t, value) pairs.
+pub type Columns<'a> = &'a dyn Fn(&str) -> Option<Vec<(f64, f64)>>;
+
+/// Errors against every reference dataset, and one comparison plot per
+/// compared quantity.
+pub(super) fn compare(
+    scene: &Scene,
+    series: &SeriesWriter,
+    dir: &Path,
+    outputs: &mut Vec<String>,
+) -> Result<Vec<ErrorEntry>, Error> {
+    let column = |q: &str| series.column(q);
+    let errors = comparison_errors(scene, &column)?;
+    let label = format!("{} (this run, {})", scene.name, scene.model.label());
+    outputs.extend(comparison_plots(scene, &[(label, &column)], dir)?);
+    Ok(errors)
+}
+
+/// The quantities a scene compares, in the order it first names them.
+fn compared_quantities(scene: &Scene) -> Vec<&str> {
+    let mut quantities: Vec<&str> = Vec::new();
+    for c in &scene.comparisons {
+        if !quantities.contains(&c.quantity.as_str()) {
+            quantities.push(&c.quantity);
+        }
+    }
+    quantities
+}
+
+/// The rms and largest error of a run against every reference dataset.
+pub fn comparison_errors(scene: &Scene, run: Columns) -> Result<Vec<ErrorEntry>, Error> {
+    let mut errors = Vec::new();
+    for c in &scene.comparisons {
+        let Some(points) = run(&c.quantity) else {
+            continue;
+        };
+        let r = Reference::load(c).map_err(|e| Error::Output(e.to_string()))?;
+        if let Some(m) = r.metrics(&points) {
+            for (metric, value) in [("rms", m.rms), ("max_abs", m.max_abs)] {
+                errors.push(ErrorEntry {
+                    reference: r.name.clone(),
+                    quantity: c.quantity.clone(),
+                    metric: metric.into(),
+                    value,
+                    unit: c.unit.clone(),
+                    points: m.points,
+                });
+            }
+        }
+    }
+    Ok(errors)
+}
+
+/// One plot per compared quantity, `compare_<quantity>.png` in `dir`:
+/// every run given (label, columns) as a line, every reference dataset of
+/// the scene as markers or a line. Returns the files written.
+pub fn comparison_plots(
+    scene: &Scene,
+    runs: &[(String, Columns)],
+    dir: &Path,
+) -> Result<Vec<String>, Error> {
+    let mut written = Vec::new();
+    for q in compared_quantities(scene) {
+        let mut curves = Vec::new();
+        let mut axes = None;
+        for c in scene.comparisons.iter().filter(|c| c.quantity == q) {
+            let r = Reference::load(c).map_err(|e| Error::Output(e.to_string()))?;
+            let scale = if c.plot_reference_axes {
+                (c.t_scale, c.t_offset, c.value_scale)
+            } else {
+                (1.0, 0.0, 1.0)
+            };
+            if axes.is_none() {
+                axes = Some((c.clone(), scale));
+            }
+            curves.push(plot::Curve {
+                label: r.name.clone(),
+                points: r
+                    .points
+                    .iter()
+                    .map(|&(t, v)| ((t - scale.1) / scale.0, v / scale.2))
+                    .collect(),
+                style: if c.line_style {
+                    plot::Style::Line
+                } else {
+                    plot::Style::Markers
+                },
+                point_labels: Vec::new(),
+            });
+        }
+        let Some((c, (ts, t0, vs))) = axes else {
+            continue;
+        };
+        let mut lines = Vec::new();
+        for (label, run) in runs {
+            if let Some(points) = run(q) {
+                lines.push(plot::Curve {
+                    label: label.clone(),
+                    points: points
+                        .iter()
+                        .map(|&(t, v)| ((t - t0) / ts, v / vs))
+                        .collect(),
+                    style: plot::Style::Line,
+                    point_labels: Vec::new(),
+                });
+            }
+        }
+        if lines.is_empty() {
+            continue;
+        }
+        lines.append(&mut curves);
+        let (xl, yl) = if c.plot_reference_axes {
+            (c.t_column.clone(), c.value_column.clone())
+        } else {
+            ("t (s)".to_string(), format!("{q} ({})", c.unit))
+        };
+        let name = format!("compare_{q}.png");
+        plot::line_plot(
+            &dir.join(&name),
+            &format!("{}: {q} against reference data", scene.name),
+            &xl,
+            &yl,
+            &lines,
+            false,
+        )
+        .map_err(|e| Error::Output(e.to_string()))?;
+        written.push(name);
+    }
+    Ok(written)
+}
+
+/// `body_force.png`: the fluid force on the first body against time.
+pub(super) fn body_force_plot(
+    scene: &Scene,
+    series: &SeriesWriter,
+    dir: &Path,
+) -> Result<String, Error> {
+    let name = "body_force.png";
+    let curves: Vec<plot::Curve> = ["body_fx", "body_fy"]
+        .iter()
+        .filter_map(|q| {
+            series.column(q).map(|points| plot::Curve {
+                label: q.to_string(),
+                points,
+                style: plot::Style::Line,
+                point_labels: Vec::new(),
+            })
+        })
+        .collect();
+    plot::line_plot(
+        &dir.join(name),
+        &format!("{}: fluid force on the body (unfiltered)", scene.name),
+        "t (s)",
+        "force (N/m)",
+        &curves,
+        false,
+    )
+    .map_err(|e| Error::Output(e.to_string()))?;
+    Ok(name.into())
+}
