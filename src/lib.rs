@@ -2,7 +2,7 @@
 //!
 //! Weakly compressible SPH (smoothed particle hydrodynamics) for
 //! free-surface flow, after Yang, Peng & Liu (2011), restated with
-//! equation numbers in `method.md`:
+//! equation numbers in `docs/method.md`:
 //!
 //! - a scene is a Rhai script ([`scene`]) that declares its parameters,
 //!   the fluid, the tank and the blocks of water, the run control, the
@@ -21,11 +21,11 @@
 //!   [`run`] job compares with the [`reference`] data and writes the
 //!   [`output`]s: `series.csv`, `summary.json`, plots and snapshots.
 //!
-//! - the harness runs a scene many times: [`sweep`] (error against wall
-//!   time over variants and resolutions, with the observed order of
-//!   convergence) and [`stability`] (stiff and extreme cases, each with the
-//!   verdict it expects, judged by the [`health`] bounds and the [`energy`]
-//!   drift).
+//! - the [`harness`] runs a scene many times: [`sweep`](harness::sweep)
+//!   (error against wall time over variants and resolutions, with the
+//!   observed order of convergence) and [`stability`](harness::stability)
+//!   (stiff and extreme cases, each with the verdict it expects, judged by
+//!   the [`health`] bounds and the [`energy`] drift).
 //!
 //! Every pass is a gather in a fixed order, so results do not depend on the
 //! number of threads.
@@ -36,13 +36,13 @@ pub mod checkpoint;
 pub mod dim;
 pub mod energy;
 pub mod error;
+pub mod harness;
 pub mod health;
 pub mod integrator;
 pub mod kernel;
 pub mod model;
 pub mod neighbours;
 pub mod output;
-pub mod overlay;
 pub mod particles;
 pub mod physics;
 pub mod pipeline;
@@ -52,8 +52,6 @@ pub mod run;
 pub mod scene;
 pub mod setup;
 pub mod simulation;
-pub mod stability;
-pub mod sweep;
 
 pub use error::{Error, InputError};
 pub use scene::Scene;

@@ -1,4 +1,4 @@
-//! The `splashdown` command line (interface.md): parse, call the library,
+//! The `splashdown` command line (docs/interface.md): parse, call the library,
 //! map the outcome to an exit status.
 
 use clap::{Parser, Subcommand};
@@ -159,7 +159,7 @@ fn main() -> ExitCode {
             Err(e) => fail(e.into()),
         },
         Command::Plot { runs, out: None } if runs.len() == 1 => {
-            match splashdown::overlay::redraw(&runs[0]) {
+            match splashdown::harness::overlay::redraw(&runs[0]) {
                 Ok(drawn) => {
                     for d in drawn {
                         println!("{d}");
@@ -174,14 +174,14 @@ fn main() -> ExitCode {
             out,
             threads,
         } => {
-            let planned = match splashdown::stability::plan(&scenes) {
+            let planned = match splashdown::harness::stability::plan(&scenes) {
                 Ok(p) => p,
                 Err(e) => return fail(e),
             };
             let out = out.unwrap_or_else(|| PathBuf::from("runs/stability"));
             eprintln!("stability: {} cases into {}", planned.len(), out.display());
             match splashdown::with_threads(threads, || {
-                splashdown::stability::stability(&planned, &out, true)
+                splashdown::harness::stability::stability(&planned, &out, true)
             }) {
                 Ok(verdicts) => {
                     let bad: Vec<&str> = verdicts
@@ -211,7 +211,7 @@ fn main() -> ExitCode {
         }
         Command::Plot { runs, out } => {
             let out = out.unwrap_or_else(|| PathBuf::from("runs/plot"));
-            match splashdown::overlay::plot(&runs, &out) {
+            match splashdown::harness::overlay::plot(&runs, &out) {
                 Ok(results) => {
                     for (run, errors) in &results {
                         println!("{} ({})", run.label, run.dir.display());
@@ -236,9 +236,9 @@ fn main() -> ExitCode {
             threads,
         } => {
             let planned = parse_overrides(&set)
-                .and_then(|base| Ok((base, splashdown::sweep::parse_vary(&vary)?)))
+                .and_then(|base| Ok((base, splashdown::harness::plan::parse_vary(&vary)?)))
                 .map_err(|msg| Error::from(InputError::new(&scene, msg)))
-                .and_then(|(base, vary)| splashdown::sweep::plan(&scene, &base, &vary));
+                .and_then(|(base, vary)| splashdown::harness::plan::plan(&scene, &base, &vary));
             let planned = match planned {
                 Ok(p) => p,
                 Err(e) => return fail(e),
@@ -250,7 +250,7 @@ fn main() -> ExitCode {
             let out = out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{stem}_sweep")));
             eprintln!("sweep: {} runs into {}", planned.len(), out.display());
             match splashdown::with_threads(threads, || {
-                splashdown::sweep::sweep(&planned, &out, true)
+                splashdown::harness::sweep::sweep(&planned, &out, true)
             }) {
                 Ok(outcome) => {
                     eprintln!(

@@ -393,7 +393,7 @@ fn bad_stability_declarations_name_their_line() {
 #[test]
 fn the_stability_suite_loads_and_has_every_case_it_documents() {
     // `cargo test` runs in the package folder, where `stability` looks.
-    let cases = splashdown::stability::plan(&[]).unwrap_or_else(|e| panic!("{e}"));
+    let cases = splashdown::harness::stability::plan(&[]).unwrap_or_else(|e| panic!("{e}"));
     let names: Vec<&str> = cases.iter().map(|c| c.name.as_str()).collect();
     for want in [
         "stiff_eos",

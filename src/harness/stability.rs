@@ -1,4 +1,4 @@
-//! The `stability` job (interface.md, "Output of stability"): stiff and
+//! The `stability` job (docs/interface.md, "Output of stability"): stiff and
 //! extreme scenes, each with the verdict its script expects, and a table of
 //! what each got: `stability.csv`, `stability.md`, `energy_drift.png`.
 //!
@@ -10,9 +10,10 @@
 //! A script with `variant(...)` lines stands for one case per line instead,
 //! each its parameters and its own verdict.
 
+use super::cases::{self, Case};
 use crate::error::{Error, InputError};
 use crate::output::{plot, series};
-use crate::run::{self, RunOptions};
+use crate::run::Outcome;
 use crate::scene::{self, params::Overrides, Expect, Scene};
 use std::path::{Path, PathBuf};
 
@@ -95,57 +96,52 @@ pub struct Verdict {
     pub as_expected: bool,
 }
 
-/// Runs every case into `dir/<case>/` and writes the verdict table.
-pub fn stability(cases: &[Planned], dir: &Path, progress: bool) -> Result<Vec<Verdict>, Error> {
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let mut verdicts = Vec::new();
-    for (i, c) in cases.iter().enumerate() {
-        if progress {
-            eprintln!(
-                "[{}/{}] {} (expect {}) ...",
-                i + 1,
-                cases.len(),
-                c.name,
-                c.expect.verdict()
-            );
-        }
-        let out = dir.join(&c.name);
-        let outcome = run::run(
-            &c.scene,
-            &RunOptions {
-                out: out.clone(),
-                progress: false,
-                ..RunOptions::default()
-            },
-        )?;
+impl Case for Planned {
+    type Row = Verdict;
+    const TABLE: &'static str = "stability.csv";
+
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    fn announce(&self) -> String {
+        format!(" (expect {})", self.expect.verdict())
+    }
+
+    fn row(&self, outcome: &Outcome) -> Verdict {
         let s = &outcome.summary;
         let values = |name: &str| -> Vec<f64> {
             series::column(&outcome.columns, &outcome.rows, name)
                 .map(|c| c.into_iter().map(|p| p.1).collect())
                 .unwrap_or_default()
         };
-        let bounds: Vec<String> = c
+        let bounds: Vec<String> = self
             .scene
             .series_bounds
             .iter()
             .filter_map(|b| b.violation(&values(&b.column)))
             .collect();
         let reason = s.reason.clone().unwrap_or_default();
-        let as_expected = if c.expect.unstable {
+        let as_expected = if self.expect.unstable {
             !outcome.healthy
-                && c.expect
+                && self
+                    .expect
                     .reason
                     .as_ref()
                     .is_none_or(|want| reason.contains(want.as_str()))
         } else {
             outcome.healthy && bounds.is_empty()
         };
-        let expected = match &c.expect.reason {
+        let expected = match &self.expect.reason {
             Some(r) => format!("unstable ({r})"),
-            None => c.expect.verdict().to_string(),
+            None => self.expect.verdict().to_string(),
         };
-        let v = Verdict {
-            case: c.name.clone(),
+        Verdict {
+            case: self.name.clone(),
             expected,
             status: s.status.clone(),
             reason,
@@ -159,31 +155,37 @@ pub fn stability(cases: &[Planned], dir: &Path, progress: bool) -> Result<Vec<Ve
             bounds,
             warnings: s.warnings.clone(),
             as_expected,
-        };
-        if progress {
-            eprintln!(
-                "      {}{} after {} steps, {:.1} s wall: {}",
-                v.status,
-                if v.reason.is_empty() {
-                    String::new()
-                } else {
-                    format!(" ({})", v.reason)
-                },
-                v.steps,
-                v.wall_seconds,
-                if v.as_expected {
-                    "as expected"
-                } else {
-                    "NOT as expected"
-                }
-            );
         }
-        verdicts.push(v);
-        write_csv(&verdicts, &dir.join("stability.csv"))?;
     }
-    let md = report(&verdicts);
-    let path = dir.join("stability.md");
-    std::fs::write(&path, md).map_err(|e| Error::io(&path, e))?;
+
+    fn told(v: &Verdict) -> String {
+        format!(
+            "{}{} after {} steps, {:.1} s wall: {}",
+            v.status,
+            if v.reason.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", v.reason)
+            },
+            v.steps,
+            v.wall_seconds,
+            if v.as_expected {
+                "as expected"
+            } else {
+                "NOT as expected"
+            }
+        )
+    }
+
+    fn write_table(verdicts: &[Verdict], path: &Path) -> Result<(), Error> {
+        write_csv(verdicts, path)
+    }
+}
+
+/// Runs every case into `dir/<case>/` and writes the verdict table.
+pub fn stability(cases: &[Planned], dir: &Path, progress: bool) -> Result<Vec<Verdict>, Error> {
+    let verdicts = cases::run_all(cases, dir, progress)?;
+    cases::write_report(dir, "stability.md", report(&verdicts))?;
     energy_plot(
         dir,
         &verdicts.iter().map(|v| v.case.clone()).collect::<Vec<_>>(),

@@ -107,14 +107,14 @@ pub fn redraw(dir: &Path) -> Result<Vec<String>, Error> {
     let mut drawn = Vec::new();
     let mut runs: Vec<PathBuf> = Vec::new();
     if dir.join("sweep.csv").is_file() {
-        let rows = crate::sweep::read_csv(dir)?;
-        for p in crate::sweep::plots(&rows, dir)? {
+        let rows = super::sweep_report::read_csv(dir)?;
+        for p in super::sweep_report::plots(&rows, dir)? {
             drawn.push(p.display().to_string());
         }
         runs.extend(rows.iter().map(|r| dir.join(&r.run)));
     } else if dir.join("stability.csv").is_file() {
-        let cases = crate::stability::read_cases(dir)?;
-        let p = crate::stability::energy_plot(dir, &cases)?;
+        let cases = super::stability::read_cases(dir)?;
+        let p = super::stability::energy_plot(dir, &cases)?;
         drawn.push(p.display().to_string());
         runs.extend(cases.iter().map(|c| dir.join(c)));
     } else {

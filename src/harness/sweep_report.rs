@@ -1,0 +1,364 @@
+//! What a sweep reports: `sweep.csv` (written after every run, read back
+//! for `plot DIR`), `error_vs_runtime*.png` and `sweep.md`.
+
+use super::convergence::{observed_order, richardson};
+use super::sweep::Row;
+use crate::error::Error;
+use crate::output::plot;
+use crate::scene::Scene;
+use std::path::{Path, PathBuf};
+
+/// The error columns of a set of rows, in order of first appearance.
+fn error_columns(rows: &[Row]) -> Vec<(String, String)> {
+    let mut cols: Vec<(String, String)> = Vec::new();
+    for r in rows {
+        for (c, _, unit) in &r.errors {
+            if !cols.iter().any(|(n, _)| n == c) {
+                cols.push((c.clone(), unit.clone()));
+            }
+        }
+    }
+    cols
+}
+
+/// The columns of `sweep.csv` after the varied parameters (`dx` only when
+/// it is not one of them) and before the errors.
+const RUN_COLUMNS: [&str; 7] = [
+    "model_label",
+    "dx",
+    "status",
+    "steps",
+    "wall_seconds",
+    "particles_total",
+    "particle_steps_per_second",
+];
+
+/// Writes `sweep.csv`.
+pub fn write_csv(rows: &[Row], path: &Path) -> Result<(), Error> {
+    let mut w = csv::Writer::from_path(path).map_err(|e| Error::file(path, e))?;
+    let errors = error_columns(rows);
+    let params: Vec<&str> = rows
+        .first()
+        .map(|r| r.values.iter().map(|(n, _)| n.as_str()).collect())
+        .unwrap_or_default();
+    let mut header: Vec<String> = vec!["run".into(), "variant".into()];
+    header.extend(params.iter().map(|p| p.to_string()));
+    for c in RUN_COLUMNS {
+        if !header.iter().any(|h| h == c) {
+            header.push(c.into());
+        }
+    }
+    header.extend(errors.iter().map(|(c, _)| c.clone()));
+    header.push("reason".into());
+    w.write_record(&header).map_err(|e| Error::file(path, e))?;
+    for r in rows {
+        let mut rec: Vec<String> = Vec::new();
+        for h in &header {
+            let cell = match h.as_str() {
+                "run" => r.run.clone(),
+                "variant" => r.variant.clone(),
+                "model_label" => r.model.clone(),
+                "dx" if !r.values.iter().any(|(n, _)| n == "dx") => format!("{}", r.dx),
+                "status" => r.status.clone(),
+                "steps" => r.steps.to_string(),
+                "wall_seconds" => format!("{:.3}", r.wall_seconds),
+                "particles_total" => r.particles_total.to_string(),
+                "particle_steps_per_second" => format!("{:.4e}", r.particle_steps_per_second),
+                "reason" => r.reason.clone(),
+                other => {
+                    if let Some((_, v)) = r.values.iter().find(|(n, _)| n == other) {
+                        v.clone()
+                    } else {
+                        r.error(other).map(|v| format!("{v:e}")).unwrap_or_default()
+                    }
+                }
+            };
+            rec.push(cell);
+        }
+        w.write_record(&rec).map_err(|e| Error::file(path, e))?;
+    }
+    w.flush().map_err(|e| Error::io(path, e))
+}
+
+/// Reads `sweep.csv` back (for `plot DIR`); error units come from the
+/// first run's `summary.json` where it is still there.
+pub fn read_csv(dir: &Path) -> Result<Vec<Row>, Error> {
+    let path = dir.join("sweep.csv");
+    let mut r = csv::Reader::from_path(&path).map_err(|e| Error::file(&path, e))?;
+    let header: Vec<String> = r
+        .headers()
+        .map_err(|e| Error::file(&path, e))?
+        .iter()
+        .map(String::from)
+        .collect();
+    let fixed = |h: &str| ["run", "variant", "reason"].contains(&h) || RUN_COLUMNS.contains(&h);
+    let mut rows = Vec::new();
+    for rec in r.records() {
+        let rec = rec.map_err(|e| Error::file(&path, e))?;
+        let get = |name: &str| {
+            header
+                .iter()
+                .position(|h| h == name)
+                .and_then(|i| rec.get(i))
+                .unwrap_or("")
+                .to_string()
+        };
+        let f = |name: &str| get(name).parse::<f64>().unwrap_or(f64::NAN);
+        let run = get("run");
+        let units = unit_of(&dir.join(&run));
+        let mut values = Vec::new();
+        let mut errors = Vec::new();
+        for (i, h) in header.iter().enumerate() {
+            let cell = rec.get(i).unwrap_or("");
+            if let Some(rest) = h.strip_prefix("err_") {
+                let unit = units
+                    .iter()
+                    .find(|(k, _)| k == rest)
+                    .map(|(_, u)| u.clone())
+                    .unwrap_or_default();
+                errors.push((h.clone(), cell.parse().unwrap_or(f64::NAN), unit));
+            } else if !fixed(h) {
+                values.push((h.clone(), cell.to_string()));
+            }
+        }
+        rows.push(Row {
+            run,
+            variant: get("variant"),
+            values,
+            model: get("model_label"),
+            dx: f("dx"),
+            status: get("status"),
+            steps: get("steps").parse().unwrap_or(0),
+            wall_seconds: f("wall_seconds"),
+            particles_total: get("particles_total").parse().unwrap_or(0),
+            particle_steps_per_second: f("particle_steps_per_second"),
+            errors,
+            reason: get("reason"),
+        });
+    }
+    Ok(rows)
+}
+
+/// ("<reference>_<metric>" and "<reference>_<quantity>_<metric>", unit) of
+/// a run folder's summary.
+fn unit_of(dir: &Path) -> Vec<(String, String)> {
+    let Ok(text) = std::fs::read_to_string(dir.join("summary.json")) else {
+        return Vec::new();
+    };
+    let Ok(v) = serde_json::from_str::<serde_json::Value>(&text) else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    for e in v["errors"].as_array().into_iter().flatten() {
+        let (r, q, m, u) = (
+            e["reference"].as_str().unwrap_or(""),
+            e["quantity"].as_str().unwrap_or(""),
+            e["metric"].as_str().unwrap_or(""),
+            e["unit"].as_str().unwrap_or("").to_string(),
+        );
+        out.push((format!("{r}_{m}"), u.clone()));
+        out.push((format!("{r}_{q}_{m}"), u));
+    }
+    out
+}
+
+/// A value in its unit, in mm when the unit is m.
+fn shown(value: f64, unit: &str) -> (f64, String) {
+    if unit == "m" {
+        (value * 1e3, "mm".into())
+    } else {
+        (value, unit.to_string())
+    }
+}
+
+/// A spacing (m) in mm, without trailing zeros.
+fn mm(dx: f64) -> String {
+    let t = format!("{:.3}", dx * 1e3);
+    t.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// The label of a run's point on the chart: its resolution.
+fn point_label(r: &Row) -> String {
+    format!("{} mm", mm(r.dx))
+}
+
+/// The variants of a set of rows, in order of first appearance.
+fn variants(rows: &[Row]) -> Vec<&str> {
+    let mut v: Vec<&str> = Vec::new();
+    for r in rows {
+        if !v.contains(&r.variant.as_str()) {
+            v.push(&r.variant);
+        }
+    }
+    v
+}
+
+/// `error_vs_runtime.png` for the first error column and
+/// `error_vs_runtime_<column>.png` for every other one: error against wall
+/// time, log-log, one line per variant through its healthy runs, each point
+/// labelled with its resolution. Returns the files written.
+pub fn plots(rows: &[Row], dir: &Path) -> Result<Vec<PathBuf>, Error> {
+    let mut written = Vec::new();
+    for (k, (column, unit)) in error_columns(rows).iter().enumerate() {
+        let name = if k == 0 {
+            "error_vs_runtime.png".to_string()
+        } else {
+            format!("error_vs_runtime_{}.png", column.trim_start_matches("err_"))
+        };
+        let mut curves = Vec::new();
+        let mut shown_unit = unit.clone();
+        for v in variants(rows) {
+            let mut pts: Vec<(f64, f64, String)> = rows
+                .iter()
+                .filter(|r| r.variant == v && r.healthy())
+                .filter_map(|r| {
+                    let (e, u) = shown(r.error(column)?, unit);
+                    shown_unit = u;
+                    Some((r.wall_seconds, e, point_label(r)))
+                })
+                .collect();
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let unstable = rows
+                .iter()
+                .filter(|r| r.variant == v && !r.healthy())
+                .count();
+            let label = match (v.is_empty(), unstable) {
+                (true, 0) => "runs".to_string(),
+                (true, n) => format!("runs ({n} unstable, not shown)"),
+                (false, 0) => v.to_string(),
+                (false, n) => format!("{v} ({n} unstable, not shown)"),
+            };
+            curves.push(plot::Curve {
+                label,
+                points: pts.iter().map(|p| (p.0, p.1)).collect(),
+                style: plot::Style::LineMarkers,
+                point_labels: pts.into_iter().map(|p| p.2).collect(),
+            });
+        }
+        let title = format!(
+            "{}: error against wall time",
+            column.trim_start_matches("err_")
+        );
+        plot::line_plot(
+            &dir.join(&name),
+            &title,
+            "wall time (s)",
+            &format!("{} ({shown_unit})", column.trim_start_matches("err_")),
+            &curves,
+            true,
+        )
+        .map_err(|e| Error::Output(e.to_string()))?;
+        written.push(dir.join(name));
+    }
+    Ok(written)
+}
+
+/// `sweep.md`: the table of runs, and per variant and error the observed
+/// order and the Richardson estimate.
+pub fn report(rows: &[Row], scene: Option<&Scene>) -> String {
+    let mut s = String::new();
+    let name = scene.map_or("sweep".to_string(), |sc| sc.name.clone());
+    s += &format!("# Sweep of {name}\n\n");
+    if let Some(sc) = scene {
+        s += &format!("Scene file: `{}`.\n\n", sc.file.display());
+    }
+    s += &format!(
+        "{} runs, one after another, each on {} threads; wall times include output.\n",
+        rows.len(),
+        rayon::current_num_threads()
+    );
+    s += "Errors of runs that went unstable are left out (an error over part of a run does not compare).\n\n";
+    let cols = error_columns(rows);
+    let params: Vec<&str> = rows
+        .first()
+        .map(|r| r.values.iter().map(|(n, _)| n.as_str()).collect())
+        .unwrap_or_default();
+    s += "| variant | ";
+    for p in &params {
+        s += &format!("{p} | ");
+    }
+    s += "status | steps | wall (s) | particles | particle-steps/s |";
+    for (c, u) in &cols {
+        s += &format!(" {} ({}) |", c.trim_start_matches("err_"), shown(0.0, u).1);
+    }
+    s += "\n|---|";
+    for _ in 0..params.len() + 5 + cols.len() {
+        s += "---|";
+    }
+    s += "\n";
+    for r in rows {
+        s += &format!("| {} | ", r.variant);
+        for (_, v) in &r.values {
+            s += &format!("{v} | ");
+        }
+        s += &format!(
+            "{} | {} | {:.1} | {} | {:.3e} |",
+            r.status, r.steps, r.wall_seconds, r.particles_total, r.particle_steps_per_second
+        );
+        for (c, u) in &cols {
+            match r.error(c) {
+                Some(v) => s += &format!(" {:.2} |", shown(v, u).0),
+                None => s += " — |",
+            }
+        }
+        s += "\n";
+    }
+    let unstable: Vec<&Row> = rows.iter().filter(|r| !r.healthy()).collect();
+    if !unstable.is_empty() {
+        s += "\nUnstable runs:\n\n";
+        for r in unstable {
+            s += &format!("- `{}`: {}\n", r.run, r.reason);
+        }
+    }
+    s += "\n## Convergence with dx\n\n";
+    s += "Observed order: the least-squares slope of ln(error) against ln(dx) over a variant's healthy runs. ";
+    s += "Richardson: e(dx) = e0 + C dx^p through the three finest healthy spacings; e0 is the error left at dx -> 0 ";
+    s += "(the model's own error against the reference), shown only when the three are monotone with 0.05 <= p <= 8, and flagged when it comes out below zero.\n\n";
+    s += "| variant | error | runs | observed order | Richardson p | Richardson e0 | finest dx (mm) | error there |\n";
+    s += "|---|---|---|---|---|---|---|---|\n";
+    for v in variants(rows) {
+        for (c, u) in &cols {
+            let mut pts: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|r| r.variant == v && r.healthy())
+                .filter_map(|r| Some((r.dx, r.error(c)?)))
+                .collect();
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            pts.dedup_by(|a, b| a.0 == b.0);
+            let order = observed_order(&pts)
+                .map(|p| format!("{p:.2}"))
+                .unwrap_or_else(|| "—".into());
+            let rich = if pts.len() >= 3 {
+                richardson(&[pts[0], pts[1], pts[2]])
+            } else {
+                None
+            };
+            // An rms or largest error is not negative: an e0 below zero
+            // says the three are not yet in the asymptotic range.
+            let (rp, re) = match rich {
+                Some(r) if r.converged < 0.0 => (
+                    format!("{:.2}", r.order),
+                    format!("{:.2} (< 0: not asymptotic)", shown(r.converged, u).0),
+                ),
+                Some(r) => (
+                    format!("{:.2}", r.order),
+                    format!("{:.2}", shown(r.converged, u).0),
+                ),
+                None if pts.len() >= 3 => ("not asymptotic".into(), "—".into()),
+                None => ("—".into(), "—".into()),
+            };
+            let (fdx, fe) = pts
+                .first()
+                .map(|p| (mm(p.0), format!("{:.2}", shown(p.1, u).0)))
+                .unwrap_or_else(|| ("—".into(), "—".into()));
+            s += &format!(
+                "| {} | {} ({}) | {} | {order} | {rp} | {re} | {fdx} | {fe} |\n",
+                if v.is_empty() { "runs" } else { v },
+                c.trim_start_matches("err_"),
+                shown(0.0, u).1,
+                pts.len()
+            );
+        }
+    }
+    s
+}
