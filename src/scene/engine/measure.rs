@@ -1,0 +1,150 @@
+//! What a run measures: `probe`, `pressure_probe`, and `compare` against
+//! reference data.
+
+use super::args::{choice, fail, line_of, num, text, RhaiResult, HINT};
+use super::{with, Shared};
+use crate::error::nearest;
+use crate::scene::{Comparison, Probe};
+use rhai::{Dynamic, Engine, NativeCallContext};
+use std::path::Path;
+
+/// `probe(name)`.
+pub(super) fn probe(engine: &mut Engine, b: &Shared, name: &'static str) {
+    let s = b.clone();
+    engine.register_fn(name, move |ctx: NativeCallContext, name: Dynamic| -> RhaiResult<()> {
+        let name = text(&ctx, &name, "probe", "name")?;
+        let probe = match name.as_str() {
+            "front" => Probe::Front,
+            "column_height" => Probe::ColumnHeight,
+            "penetration_depth" => Probe::PenetrationDepth,
+            _ => {
+                let known = ["front", "column_height", "penetration_depth"];
+                let near = nearest(&name, known)
+                    .map(|n| format!(" (did you mean \"{n}\"?)"))
+                    .unwrap_or_default();
+                return fail(
+                    &ctx,
+                    format!(
+                        "probe(): unknown probe \"{name}\"{near}; known: {}{HINT}for a pressure at a point use pressure_probe(name, x, y)",
+                        known.join(", ")
+                    ),
+                );
+            }
+        };
+        with(&s, |b| {
+            b.probes.push(probe);
+            b.lines.probes.push(line_of(&ctx));
+        });
+        Ok(())
+    });
+}
+
+/// `pressure_probe(name, x, y)`.
+pub(super) fn pressure_probe(engine: &mut Engine, b: &Shared, name: &'static str) {
+    let s = b.clone();
+    engine.register_fn(
+        name,
+        move |ctx: NativeCallContext, name: Dynamic, x: Dynamic, y: Dynamic| -> RhaiResult<()> {
+            let name = text(&ctx, &name, "pressure_probe", "name")?;
+            let x = num(&ctx, &x, "pressure_probe", "x")?;
+            let y = num(&ctx, &y, "pressure_probe", "y")?;
+            with(&s, |b| {
+                b.probes.push(Probe::Pressure { name, x, y });
+                b.lines.probes.push(line_of(&ctx));
+            });
+            Ok(())
+        },
+    );
+}
+
+/// `compare(spec)`, reference files read from the script's folder.
+pub(super) fn compare(engine: &mut Engine, b: &Shared, name: &'static str) {
+    let s = b.clone();
+    let dir = with(b, |b| b.dir.clone());
+    engine.register_fn(
+        name,
+        move |ctx: NativeCallContext, spec: rhai::Map| -> RhaiResult<()> {
+            let c = comparison(&ctx, &spec, &dir)?;
+            with(&s, |b| b.comparisons.push(c));
+            Ok(())
+        },
+    );
+}
+
+/// The keys `compare(#{...})` takes.
+const COMPARE_KEYS: [&str; 12] = [
+    "quantity",
+    "file",
+    "t_column",
+    "t_scale",
+    "t_offset",
+    "value_column",
+    "value_scale",
+    "unit",
+    "axes",
+    "exclude",
+    "name",
+    "style",
+];
+
+fn comparison(ctx: &NativeCallContext, spec: &rhai::Map, dir: &Path) -> RhaiResult<Comparison> {
+    for key in spec.keys() {
+        if !COMPARE_KEYS.contains(&key.as_str()) {
+            let near = nearest(key, COMPARE_KEYS)
+                .map(|n| format!(" (did you mean `{n}`?)"))
+                .unwrap_or_default();
+            return fail(
+                ctx,
+                format!(
+                    "compare(): unknown key `{key}`{near}; keys: {}",
+                    COMPARE_KEYS.join(", ")
+                ),
+            );
+        }
+    }
+    let need = |key: &str| -> RhaiResult<String> {
+        match spec.get(key) {
+            Some(v) => text(ctx, v, "compare", key),
+            None => fail(ctx, format!("compare(): the key `{key}` is missing")),
+        }
+    };
+    let number = |key: &str, default: f64| -> RhaiResult<f64> {
+        spec.get(key)
+            .map_or(Ok(default), |v| num(ctx, v, "compare", key))
+    };
+    let axes = choice(ctx, "compare", spec, "axes", &["reference", "si"])?;
+    let mut exclude = Vec::new();
+    if let Some(v) = spec.get("exclude") {
+        let Some(list) = v.read_lock::<rhai::Array>() else {
+            return fail(
+                ctx,
+                "compare(): `exclude` must be a list of times of the file's t column".into(),
+            );
+        };
+        for t in list.iter() {
+            exclude.push(num(ctx, t, "compare", "exclude")?);
+        }
+    }
+    let style = choice(ctx, "compare", spec, "style", &["markers", "line"])?;
+    Ok(Comparison {
+        exclude,
+        name: match spec.get("name") {
+            Some(v) => Some(text(ctx, v, "compare", "name")?),
+            None => None,
+        },
+        line_style: style == "line",
+        quantity: need("quantity")?,
+        file: dir.join(need("file")?),
+        t_column: need("t_column")?,
+        t_scale: number("t_scale", 1.0)?,
+        t_offset: number("t_offset", 0.0)?,
+        value_column: need("value_column")?,
+        value_scale: number("value_scale", 1.0)?,
+        unit: match spec.get("unit") {
+            Some(v) => text(ctx, v, "compare", "unit")?,
+            None => "m".into(),
+        },
+        plot_reference_axes: axes == "reference",
+        line: line_of(ctx),
+    })
+}
