@@ -43,6 +43,21 @@ pub(super) fn num(ctx: &NativeCallContext, v: &Dynamic, func: &str, arg: &str) -
     Ok(x)
 }
 
+/// The corners `(x0, y0)` and `(x1, y1)` of a rectangle, as
+/// `[x0, y0, x1, y1]`.
+pub(super) fn corners(
+    ctx: &NativeCallContext,
+    func: &str,
+    c: [&Dynamic; 4],
+) -> RhaiResult<[f64; 4]> {
+    Ok([
+        num(ctx, c[0], func, "x0")?,
+        num(ctx, c[1], func, "y0")?,
+        num(ctx, c[2], func, "x1")?,
+        num(ctx, c[3], func, "y1")?,
+    ])
+}
+
 pub(super) fn positive(
     ctx: &NativeCallContext,
     v: &Dynamic,

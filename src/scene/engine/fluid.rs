@@ -4,7 +4,7 @@
 
 use super::args::{fail, num, text, RhaiResult, HINT};
 use super::{with, Shared};
-use crate::error::{did_you_mean, nearest};
+use crate::error::did_you_mean;
 use crate::kernel::KernelKind;
 use crate::physics::eos::Eos;
 use rhai::{Dynamic, Engine, NativeCallContext};
@@ -15,9 +15,7 @@ pub(super) fn kernel(engine: &mut Engine, b: &Shared, name: &'static str) {
     let set_kernel = move |ctx: &NativeCallContext, name: &Dynamic, ratio: f64| -> RhaiResult<()> {
         let name = text(ctx, name, "kernel", "name")?;
         let Some(kind) = KernelKind::from_name(&name) else {
-            let near = nearest(&name, KernelKind::NAMES)
-                .map(|n| format!(" (did you mean \"{n}\"?)"))
-                .unwrap_or_default();
+            let near = did_you_mean(&name, KernelKind::NAMES);
             return fail(
                 ctx,
                 format!(
@@ -41,7 +39,7 @@ pub(super) fn kernel(engine: &mut Engine, b: &Shared, name: &'static str) {
         move |ctx: NativeCallContext, name: Dynamic| -> RhaiResult<()> { k1(&ctx, &name, 1.2) },
     );
     engine.register_fn(
-        "kernel",
+        name,
         move |ctx: NativeCallContext, name: Dynamic, ratio: Dynamic| -> RhaiResult<()> {
             let ratio = num(&ctx, &ratio, "kernel", "h_over_dx")?;
             set_kernel(&ctx, &name, ratio)

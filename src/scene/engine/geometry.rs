@@ -1,7 +1,9 @@
 //! Where the fluid, walls and bodies are: `tank`, `fluid_block`, `jitter`
 //! (the disordered start) and `body`.
 
-use super::args::{check_keys, choice, fail, line_of, num, positive, text, RhaiResult, HINT};
+use super::args::{
+    check_keys, choice, corners, fail, line_of, num, positive, text, RhaiResult, HINT,
+};
 use super::{with, Shared};
 use crate::body::{BodySpec, Motion, Shape};
 use crate::error::did_you_mean;
@@ -40,17 +42,14 @@ pub(super) fn tank(engine: &mut Engine, b: &Shared, name: &'static str) {
         },
     );
     engine.register_fn(
-        "tank",
+        name,
         move |ctx: NativeCallContext,
               x0: Dynamic,
               y0: Dynamic,
               x1: Dynamic,
               y1: Dynamic|
               -> RhaiResult<()> {
-            let x0 = num(&ctx, &x0, "tank", "x0")?;
-            let y0 = num(&ctx, &y0, "tank", "y0")?;
-            let x1 = num(&ctx, &x1, "tank", "x1")?;
-            let y1 = num(&ctx, &y1, "tank", "y1")?;
+            let [x0, y0, x1, y1] = corners(&ctx, "tank", [&x0, &y0, &x1, &y1])?;
             if x1 <= x0 || y1 <= y0 {
                 return fail(
                     &ctx,
@@ -67,10 +66,7 @@ pub(super) fn fluid_block(engine: &mut Engine, b: &Shared, name: &'static str) {
     let s = b.clone();
     let add_block = move |ctx: &NativeCallContext, c: [&Dynamic; 4], surface: Option<&Dynamic>| {
         let f = "fluid_block";
-        let x0 = num(ctx, c[0], f, "x0")?;
-        let y0 = num(ctx, c[1], f, "y0")?;
-        let x1 = num(ctx, c[2], f, "x1")?;
-        let y1 = num(ctx, c[3], f, "y1")?;
+        let [x0, y0, x1, y1] = corners(ctx, f, c)?;
         if x1 <= x0 || y1 <= y0 {
             return fail(
                 ctx,
@@ -104,7 +100,7 @@ pub(super) fn fluid_block(engine: &mut Engine, b: &Shared, name: &'static str) {
               -> RhaiResult<()> { b4(&ctx, [&x0, &y0, &x1, &y1], None) },
     );
     engine.register_fn(
-        "fluid_block",
+        name,
         move |ctx: NativeCallContext,
               x0: Dynamic,
               y0: Dynamic,
@@ -135,7 +131,7 @@ pub(super) fn jitter(engine: &mut Engine, b: &Shared, name: &'static str) {
         move |ctx: NativeCallContext, f: Dynamic| -> RhaiResult<()> { j1(&ctx, &f, 1) },
     );
     engine.register_fn(
-        "jitter",
+        name,
         move |ctx: NativeCallContext, f: Dynamic, seed: i64| -> RhaiResult<()> {
             set_jitter(&ctx, &f, seed)
         },

@@ -1,9 +1,9 @@
 //! What a run measures: `probe`, `pressure_probe`, and `compare` against
 //! reference data.
 
-use super::args::{choice, fail, line_of, num, text, RhaiResult, HINT};
+use super::args::{check_keys, choice, fail, line_of, num, text, RhaiResult, HINT};
 use super::{with, Shared};
-use crate::error::nearest;
+use crate::error::did_you_mean;
 use crate::scene::{Comparison, Probe};
 use rhai::{Dynamic, Engine, NativeCallContext};
 use std::path::Path;
@@ -19,9 +19,7 @@ pub(super) fn probe(engine: &mut Engine, b: &Shared, name: &'static str) {
             "penetration_depth" => Probe::PenetrationDepth,
             _ => {
                 let known = ["front", "column_height", "penetration_depth"];
-                let near = nearest(&name, known)
-                    .map(|n| format!(" (did you mean \"{n}\"?)"))
-                    .unwrap_or_default();
+                let near = did_you_mean(&name, known);
                 return fail(
                     &ctx,
                     format!(
@@ -88,20 +86,7 @@ const COMPARE_KEYS: [&str; 12] = [
 ];
 
 fn comparison(ctx: &NativeCallContext, spec: &rhai::Map, dir: &Path) -> RhaiResult<Comparison> {
-    for key in spec.keys() {
-        if !COMPARE_KEYS.contains(&key.as_str()) {
-            let near = nearest(key, COMPARE_KEYS)
-                .map(|n| format!(" (did you mean `{n}`?)"))
-                .unwrap_or_default();
-            return fail(
-                ctx,
-                format!(
-                    "compare(): unknown key `{key}`{near}; keys: {}",
-                    COMPARE_KEYS.join(", ")
-                ),
-            );
-        }
-    }
+    check_keys(ctx, "compare", spec, &COMPARE_KEYS)?;
     let need = |key: &str| -> RhaiResult<String> {
         match spec.get(key) {
             Some(v) => text(ctx, v, "compare", key),

@@ -4,7 +4,7 @@
 
 use super::args::{check_keys, choice, fail, positive, text, RhaiResult, HINT};
 use super::{with, Shared};
-use crate::error::{did_you_mean, nearest};
+use crate::error::did_you_mean;
 use crate::model::{Advect, DensityDiffusion, DiffusionScheme, Lans, LansForm};
 use rhai::{Dynamic, Engine, NativeCallContext};
 
@@ -48,9 +48,7 @@ pub(super) fn model(engine: &mut Engine, b: &Shared, name: &'static str) {
             ("lans", None) => Ok(Some(Lans::default())),
             ("lans", Some(spec)) => lans_options(ctx, spec).map(Some),
             (other, _) => {
-                let near = nearest(other, ["ns", "lans"])
-                    .map(|n| format!(" (did you mean \"{n}\"?)"))
-                    .unwrap_or_default();
+                let near = did_you_mean(other, ["ns", "lans"]);
                 fail(
                     ctx,
                     format!("model(): unknown model \"{other}\"{near}; known: \"ns\" (eq. 7), \"lans\" (eq. 7 + eq. 17)"),
@@ -69,7 +67,7 @@ pub(super) fn model(engine: &mut Engine, b: &Shared, name: &'static str) {
     );
     let s = b.clone();
     engine.register_fn(
-        "model",
+        name,
         move |ctx: NativeCallContext, name: Dynamic, spec: rhai::Map| -> RhaiResult<()> {
             let lans = set_model(&ctx, &name, Some(&spec))?;
             with(&s, |b| b.model.lans = lans);
@@ -105,7 +103,7 @@ pub(super) fn density_diffusion(engine: &mut Engine, b: &Shared, name: &'static 
     );
     let s = b.clone();
     engine.register_fn(
-        "density_diffusion",
+        name,
         move |ctx: NativeCallContext, scheme: Dynamic, delta: Dynamic| -> RhaiResult<()> {
             let delta = positive(&ctx, &delta, "density_diffusion", "delta")?;
             let d = set_diffusion(&ctx, &scheme, delta)?;

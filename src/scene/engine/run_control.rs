@@ -2,7 +2,7 @@
 //! number: `run_until`, `time_origin`, `snapshots` and `domain` (the
 //! functions that set one positive number are in the table in `engine`).
 
-use super::args::{fail, line_of, num, RhaiResult};
+use super::args::{corners, fail, line_of, num, RhaiResult};
 use super::{with, Shared};
 use rhai::{Dynamic, Engine, NativeCallContext};
 
@@ -66,12 +66,7 @@ pub(super) fn domain(engine: &mut Engine, b: &Shared, name: &'static str) {
               x1: Dynamic,
               y1: Dynamic|
               -> RhaiResult<()> {
-            let d = [
-                num(&ctx, &x0, "domain", "x0")?,
-                num(&ctx, &y0, "domain", "y0")?,
-                num(&ctx, &x1, "domain", "x1")?,
-                num(&ctx, &y1, "domain", "y1")?,
-            ];
+            let d = corners(&ctx, "domain", [&x0, &y0, &x1, &y1])?;
             if d[2] <= d[0] || d[3] <= d[1] {
                 return fail(&ctx, "domain(): give x0 < x1 and y0 < y1".into());
             }

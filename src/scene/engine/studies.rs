@@ -196,7 +196,7 @@ pub(super) fn expect(engine: &mut Engine, b: &Shared, name: &'static str) {
     );
     let s = b.clone();
     engine.register_fn(
-        "expect",
+        name,
         move |ctx: NativeCallContext, verdict: Dynamic, reason: Dynamic| -> RhaiResult<()> {
             let e = expectation(&ctx, "expect", &verdict, Some(&reason))?;
             with(&s, |b| set_expect(&ctx, b, e))
