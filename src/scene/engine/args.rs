@@ -58,6 +58,27 @@ pub(super) fn corners(
     ])
 }
 
+/// Registers `name(x0, y0, x1, y1)`: `set` is given the corners as
+/// `corners` reads them.
+pub(super) fn register_corners(
+    engine: &mut Engine,
+    name: &'static str,
+    set: impl Fn(&NativeCallContext, [f64; 4]) -> RhaiResult<()> + Send + Sync + 'static,
+) {
+    engine.register_fn(
+        name,
+        move |ctx: NativeCallContext,
+              x0: Dynamic,
+              y0: Dynamic,
+              x1: Dynamic,
+              y1: Dynamic|
+              -> RhaiResult<()> {
+            let c = corners(&ctx, name, [&x0, &y0, &x1, &y1])?;
+            set(&ctx, c)
+        },
+    );
+}
+
 pub(super) fn positive(
     ctx: &NativeCallContext,
     v: &Dynamic,

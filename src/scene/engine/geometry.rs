@@ -2,7 +2,8 @@
 //! (the disordered start) and `body`.
 
 use super::args::{
-    check_keys, choice, corners, fail, line_of, num, positive, text, RhaiResult, HINT,
+    check_keys, choice, corners, fail, line_of, num, positive, register_corners, text, RhaiResult,
+    HINT,
 };
 use super::{with, Shared};
 use crate::body::{BodySpec, Motion, Shape};
@@ -41,32 +42,22 @@ pub(super) fn tank(engine: &mut Engine, b: &Shared, name: &'static str) {
             t2(&ctx, 0.0, 0.0, width, height)
         },
     );
-    engine.register_fn(
-        name,
-        move |ctx: NativeCallContext,
-              x0: Dynamic,
-              y0: Dynamic,
-              x1: Dynamic,
-              y1: Dynamic|
-              -> RhaiResult<()> {
-            let [x0, y0, x1, y1] = corners(&ctx, "tank", [&x0, &y0, &x1, &y1])?;
-            if x1 <= x0 || y1 <= y0 {
-                return fail(
-                    &ctx,
-                    format!("tank(): give x0 < x1 and y0 < y1, got ({x0}, {y0}) and ({x1}, {y1})"),
-                );
-            }
-            set_tank(&ctx, x0, y0, x1 - x0, y1 - y0)
-        },
-    );
+    register_corners(engine, name, move |ctx, [x0, y0, x1, y1]| {
+        if x1 <= x0 || y1 <= y0 {
+            return fail(
+                ctx,
+                format!("tank(): give x0 < x1 and y0 < y1, got ({x0}, {y0}) and ({x1}, {y1})"),
+            );
+        }
+        set_tank(ctx, x0, y0, x1 - x0, y1 - y0)
+    });
 }
 
 /// `fluid_block(x0, y0, x1, y1)`, `fluid_block(x0, y0, x1, y1, surface)`.
 pub(super) fn fluid_block(engine: &mut Engine, b: &Shared, name: &'static str) {
     let s = b.clone();
-    let add_block = move |ctx: &NativeCallContext, c: [&Dynamic; 4], surface: Option<&Dynamic>| {
-        let f = "fluid_block";
-        let [x0, y0, x1, y1] = corners(ctx, f, c)?;
+    let add_block = move |ctx: &NativeCallContext, c: [f64; 4], surface: Option<&Dynamic>| {
+        let [x0, y0, x1, y1] = c;
         if x1 <= x0 || y1 <= y0 {
             return fail(
                 ctx,
@@ -74,7 +65,7 @@ pub(super) fn fluid_block(engine: &mut Engine, b: &Shared, name: &'static str) {
             );
         }
         let surface = match surface {
-            Some(v) => num(ctx, v, f, "surface")?,
+            Some(v) => num(ctx, v, "fluid_block", "surface")?,
             None => y1,
         };
         with(&s, |b| {
@@ -90,15 +81,7 @@ pub(super) fn fluid_block(engine: &mut Engine, b: &Shared, name: &'static str) {
         Ok(())
     };
     let b4 = add_block.clone();
-    engine.register_fn(
-        name,
-        move |ctx: NativeCallContext,
-              x0: Dynamic,
-              y0: Dynamic,
-              x1: Dynamic,
-              y1: Dynamic|
-              -> RhaiResult<()> { b4(&ctx, [&x0, &y0, &x1, &y1], None) },
-    );
+    register_corners(engine, name, move |ctx, c| b4(ctx, c, None));
     engine.register_fn(
         name,
         move |ctx: NativeCallContext,
@@ -107,7 +90,10 @@ pub(super) fn fluid_block(engine: &mut Engine, b: &Shared, name: &'static str) {
               x1: Dynamic,
               y1: Dynamic,
               surface: Dynamic|
-              -> RhaiResult<()> { add_block(&ctx, [&x0, &y0, &x1, &y1], Some(&surface)) },
+              -> RhaiResult<()> {
+            let c = corners(&ctx, name, [&x0, &y0, &x1, &y1])?;
+            add_block(&ctx, c, Some(&surface))
+        },
     );
 }
 

@@ -2,7 +2,7 @@
 //! number: `run_until`, `time_origin`, `snapshots` and `domain` (the
 //! functions that set one positive number are in the table in `engine`).
 
-use super::args::{corners, fail, line_of, num, RhaiResult};
+use super::args::{fail, line_of, num, register_corners, RhaiResult};
 use super::{with, Shared};
 use rhai::{Dynamic, Engine, NativeCallContext};
 
@@ -58,20 +58,11 @@ pub(super) fn snapshots(engine: &mut Engine, b: &Shared, name: &'static str) {
 /// `domain(x0, y0, x1, y1)`.
 pub(super) fn domain(engine: &mut Engine, b: &Shared, name: &'static str) {
     let s = b.clone();
-    engine.register_fn(
-        name,
-        move |ctx: NativeCallContext,
-              x0: Dynamic,
-              y0: Dynamic,
-              x1: Dynamic,
-              y1: Dynamic|
-              -> RhaiResult<()> {
-            let d = corners(&ctx, "domain", [&x0, &y0, &x1, &y1])?;
-            if d[2] <= d[0] || d[3] <= d[1] {
-                return fail(&ctx, "domain(): give x0 < x1 and y0 < y1".into());
-            }
-            with(&s, |b| b.health.domain = Some(d));
-            Ok(())
-        },
-    );
+    register_corners(engine, name, move |ctx, d| {
+        if d[2] <= d[0] || d[3] <= d[1] {
+            return fail(ctx, "domain(): give x0 < x1 and y0 < y1".into());
+        }
+        with(&s, |b| b.health.domain = Some(d));
+        Ok(())
+    });
 }
