@@ -1,4 +1,4 @@
-//! Rigid bodies (method.md §4): their particle layout, mass properties,
+//! Rigid bodies (docs/method.md §4): their particle layout, mass properties,
 //! the reduction of force and torque, and their motion.
 //!
 //! A body is three layers of particles at and inside its surface. In the

@@ -1,7 +1,7 @@
 //! Errors with a place and a remedy.
 //!
 //! Library code returns these; `main` prints them and maps them to the exit
-//! statuses of interface.md (2 for bad input).
+//! statuses of docs/interface.md (2 for bad input).
 
 use std::fmt;
 use std::path::{Path, PathBuf};

@@ -2,7 +2,7 @@
 //!
 //! All kernels are radial and normalised in 2D (`crate::dim::DIM`). The
 //! gradient used by every pair term is grad_a W_ab = (r_ab / r_ab) dW/dr
-//! (method.md §1, notation).
+//! (docs/method.md §1, notation).
 
 use std::f64::consts::PI;
 
@@ -75,7 +75,7 @@ pub fn exp(x: f64) -> f64 {
     p * scale
 }
 
-/// The seed's Gaussian kernel (method.md eq. 14), cut at 3h:
+/// The seed's Gaussian kernel (docs/method.md eq. 14), cut at 3h:
 /// W = exp(-(r/h)^2) / (sqrt(pi) h)^2. Its integral over the cut disk is
 /// 1 - e^-9 (the tail beyond 3h is dropped, as every code does).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -277,6 +277,10 @@ impl KernelKind {
 /// The kernel and h/dx a scene gets when it names none: the seed's
 /// Gaussian (docs/method.md eq. 14) at h = 1.2 dx.
 pub const DEFAULT_KERNEL: (KernelKind, f64) = (KernelKind::Gaussian, 1.2);
+
+/// The default skin of the neighbour list beyond the kernel support, in
+/// smoothing lengths (`neighbour_skin`).
+pub const SKIN_OVER_H: f64 = 0.25;
 
 /// The resolution of a run, computed once from the scene: what setup, the
 /// passes, the probes and the neighbour grid all receive.

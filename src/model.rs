@@ -1,9 +1,9 @@
-//! The model a scene solves: the seed's plain WCSPH ("SPH-NS", method.md
+//! The model a scene solves: the seed's plain WCSPH ("SPH-NS", docs/method.md
 //! §1) or its LANS-alpha variant ("SPH-LANS", §2), each with the optional
 //! stabilisers practitioners add. The default is the seed's case as
 //! published: NS, no stabiliser.
 
-/// The form of the LANS extra term (method.md §2, eqs. 17-18).
+/// The form of the LANS extra term (docs/method.md §2, eqs. 17-18).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LansForm {
@@ -24,7 +24,7 @@ pub enum Advect {
     Ubar,
 }
 
-/// The LANS-alpha modification with alpha = 0 (method.md §2).
+/// The LANS-alpha modification with alpha = 0 (docs/method.md §2).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Lans {
     pub form: LansForm,

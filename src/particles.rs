@@ -6,7 +6,7 @@
 
 use crate::dim::Vector;
 
-/// What a particle is (method.md §3).
+/// What a particle is (docs/method.md §3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
 #[repr(u8)]
 pub enum Kind {

@@ -6,7 +6,7 @@
 //! body particle.
 //!
 //! The initial density follows from the hydrostatic pressure through the
-//! equation of state, rho = EOS^-1(rho0 |g| (surface - y)) (method.md §6),
+//! equation of state, rho = EOS^-1(rho0 |g| (surface - y)) (docs/method.md §6),
 //! and each particle's mass is its density times its lattice cell's area,
 //! so density and particle volume agree at the start. A jittered start
 //! (`Scene::jitter`) then moves each fluid particle off its site by a

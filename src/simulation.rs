@@ -12,9 +12,6 @@ use crate::scene::Scene;
 use crate::setup;
 use std::time::{Duration, Instant};
 
-/// The default skin of the neighbour list, in smoothing lengths.
-pub const SKIN_OVER_H: f64 = 0.25;
-
 /// For each of `n` bodies, the largest distance of its particles from its
 /// centre (m): the reach of a rotation.
 fn body_reach(ps: &Particles, n: usize) -> Vec<f64> {

@@ -102,7 +102,7 @@ pub fn setup_with(
     let mut ps = splashdown::setup::particles(&scene);
     jitter_fluid(&mut ps, 0.05 * scene.dx);
     let pipeline = Pipeline::new(&scene);
-    let skin = splashdown::simulation::SKIN_OVER_H * scene.h();
+    let skin = splashdown::kernel::SKIN_OVER_H * scene.h();
     let (list, _) = Neighbours::build(&mut ps, pipeline.support() + skin);
     (ps, list, pipeline)
 }

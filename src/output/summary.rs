@@ -1,5 +1,5 @@
 //! `summary.json`: what a run was, how it ended, what it cost and how far
-//! it is from the reference data (interface.md).
+//! it is from the reference data (docs/interface.md).
 
 use crate::error::Error;
 use serde::Serialize;

@@ -4,7 +4,7 @@
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Eos {
-    /// The seed's linear law (method.md eq. 8): P = c^2 (rho - rho0).
+    /// The seed's linear law (docs/method.md eq. 8): P = c^2 (rho - rho0).
     Linear,
     /// Tait's law: P = rho0 c^2 / gamma ((rho/rho0)^gamma - 1), gamma = 7.
     Tait,

@@ -165,7 +165,7 @@ pub struct RunControl {
     pub snapshots: Vec<f64>,
 }
 
-/// What makes a run unhealthy (method.md §1: density varies by less than 1 %
+/// What makes a run unhealthy (docs/method.md §1: density varies by less than 1 %
 /// in a healthy weakly compressible run; the default limit is looser, a
 /// sign of breakdown rather than of inaccuracy).
 #[derive(Clone, Debug, PartialEq)]
@@ -414,7 +414,7 @@ impl Scene {
     }
 
     /// What is legal but likely to fail: a sound speed under ten times the
-    /// flow speed (method.md eq. 8 and §1: density then varies by more than
+    /// flow speed (docs/method.md eq. 8 and §1: density then varies by more than
     /// about 1 %), a Courant number above 1.
     pub fn warnings(&self) -> Vec<String> {
         let mut w = Vec::new();
@@ -505,7 +505,7 @@ impl Scene {
         self.step_limits().limit(self.speed_scale(), 0.0)
     }
 
-    /// The constants of the time-step limits (CFL, force, viscous; method.md §1).
+    /// The constants of the time-step limits (CFL, force, viscous; docs/method.md §1).
     pub fn step_limits(&self) -> crate::integrator::StepLimits {
         crate::integrator::StepLimits {
             cfl: self.run.cfl,
@@ -659,7 +659,7 @@ impl Scene {
         }
         if self.fluid.c <= 0.0 {
             return Err(err(1, "the sound speed is never set".into()).hint(
-                "add sound_speed(C) with C at least ten times the largest flow speed (method.md eq. 8)",
+                "add sound_speed(C) with C at least ten times the largest flow speed (docs/method.md eq. 8)",
             ));
         }
         for (i, &t) in self.run.snapshots.iter().enumerate() {

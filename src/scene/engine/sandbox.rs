@@ -4,7 +4,6 @@ use super::arithmetic::register_arithmetic;
 use super::diagnostics::{script_error, strip_position, syntax_hint, within};
 use super::{register, Builder, Shared};
 use crate::error::{nearest, InputError};
-use crate::kernel::KernelKind;
 use crate::scene::params::{Overrides, Params};
 use crate::scene::{Line, RunControl, Scene, SourceLines};
 use rhai::{Engine, Position};
@@ -147,7 +146,7 @@ fn finish(b: Builder, path: &Path) -> Result<Scene, InputError> {
             .line(1)
             .hint("add run_until(t_end), e.g. run_until(param(\"t_end\", 1.0));"));
     };
-    let (kernel, h_over_dx) = b.kernel.unwrap_or((KernelKind::Gaussian, 1.2));
+    let (kernel, h_over_dx) = b.kernel.unwrap_or(crate::kernel::DEFAULT_KERNEL);
     let name = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -169,7 +168,7 @@ fn finish(b: Builder, path: &Path) -> Result<Scene, InputError> {
             t_end,
             output_every: b.output_every.unwrap_or(duration / 200.0),
             cfl: b.cfl.unwrap_or(0.2),
-            skin_over_h: b.skin_over_h.unwrap_or(crate::simulation::SKIN_OVER_H),
+            skin_over_h: b.skin_over_h.unwrap_or(crate::kernel::SKIN_OVER_H),
             vtk_every: b.vtk_every,
             checkpoint_every: b.checkpoint_every,
             snapshots: b.snapshots,
