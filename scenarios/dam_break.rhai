@@ -19,6 +19,9 @@ gravity(0.0, -g);
 sound_speed(param("c", 25.0));
 eos(param("eos", "linear"));
 
+// The boundary model of the walls and bodies (docs/method.md §3, §8):
+// "dbc" (the seed's dynamic boundary particles), "adami" or "mdbc".
+boundary(param("boundary", "adami"));
 tank(6.0 * a, 2.5 * a);                     // open top; the front has 6a to run
 fluid_block(0.0, 0.0, a, 2.0 * a);          // hydrostatic below its top
 

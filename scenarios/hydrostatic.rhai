@@ -16,7 +16,13 @@ gravity(0.0, -g);
 // Ten times the speed a particle reaches falling through the whole depth.
 sound_speed(param("c", 10.0 * sqrt(2.0 * g * depth)));
 eos(param("eos", "linear"));
+let diffusion = param("density_diffusion", "none");   // "none", "molteni" or "fourtakas" (delta-SPH)
+let delta = param("delta", 0.1);                      // delta-SPH coefficient
+if diffusion != "none" { density_diffusion(diffusion, delta); }
 
+// The boundary model of the walls and bodies (docs/method.md §3, §8):
+// "dbc" (the seed's dynamic boundary particles), "adami" or "mdbc".
+boundary(param("boundary", "dbc"));
 tank(width, depth + 0.1);
 fluid_block(0.0, 0.0, width, depth);
 

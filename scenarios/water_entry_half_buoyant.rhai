@@ -47,6 +47,9 @@ if alpha > 0.0 { artificial_viscosity(alpha); }
 if xsph_eps > 0.0 { xsph(xsph_eps); }
 max_density_deviation(param("max_density_deviation", 0.1));
 
+// The boundary model of the walls and bodies (docs/method.md §3, §8):
+// "dbc" (the seed's dynamic boundary particles), "adami" or "mdbc".
+boundary(param("boundary", "dbc"));
 tank(-1.0, -0.5, 1.0, 0.3);                 // walls from the floor to 0.3 m above the surface
 fluid_block(-1.0, -0.5, 1.0, 0.0);          // calm water, hydrostatic
 

@@ -120,6 +120,38 @@ impl Shape {
         out
     }
 
+    /// The ghost node of the body-frame particle position `p` inside the
+    /// shape (docs/method.md §8): its mirror across the surface along the
+    /// interface normal: radially for a circle; for a rectangle across
+    /// the nearest face, or through the corner point for a particle within
+    /// `LAYERS` spacings `dx` of two faces.
+    pub fn ghost(&self, p: &Vector, dx: f64) -> Vector {
+        match *self {
+            Shape::Circle { radius } => {
+                let r = p.norm();
+                if r > 0.0 {
+                    p * ((2.0 * radius - r) / r)
+                } else {
+                    Vector::new(2.0 * radius, 0.0)
+                }
+            }
+            Shape::Rectangle { width, height } => {
+                let (a, b) = (0.5 * width, 0.5 * height);
+                let (gap_x, gap_y) = (a - p.x.abs(), b - p.y.abs());
+                let near = LAYERS as f64 * dx;
+                let mirror_x = Vector::new(p.x.signum() * (2.0 * a) - p.x, p.y);
+                let mirror_y = Vector::new(p.x, p.y.signum() * (2.0 * b) - p.y);
+                if gap_x < near && gap_y < near {
+                    Vector::new(mirror_x.x, mirror_y.y)
+                } else if gap_x < gap_y {
+                    mirror_x
+                } else {
+                    mirror_y
+                }
+            }
+        }
+    }
+
     /// The outline in the body frame, as a closed polyline.
     pub fn outline(&self) -> Vec<Vector> {
         match *self {
@@ -182,6 +214,8 @@ pub struct BodySpec {
     pub omega: f64,
     pub translation: Motion,
     pub rotation: Motion,
+    /// The body's own boundary model (`boundary` key), if not the scene's.
+    pub boundary: Option<crate::boundary::Model>,
     pub line: usize,
 }
 

@@ -132,6 +132,11 @@ per_particle! {
         pub drho: f64,
         /// Half-step velocity of the leapfrog (m/s).
         pub vel_half: Vector,
+        /// A wall or body particle's ghost node, its mirror across the
+        /// boundary interface (`boundary::layout`): in world coordinates
+        /// for a wall, in the body frame for a body particle; unused for
+        /// fluid.
+        pub ghost: Vector,
     }
 }
 
@@ -180,15 +185,34 @@ impl Particles {
             acc: Vector::zeros(),
             drho: 0.0,
             vel_half: Vector::zeros(),
+            ghost: pos,
         });
     }
 
-    /// Appends a particle of body `body` at body-frame offset `local`.
-    pub fn push_body(&mut self, body: u32, local: Vector, pos: Vector, rho: f64, mass: f64) {
+    /// Appends a wall particle with its ghost node.
+    pub fn push_wall(&mut self, pos: Vector, ghost: Vector, rho: f64, mass: f64) {
+        self.push(Kind::Wall, pos, rho, mass);
+        let last = self.len() - 1;
+        self.ghost[last] = ghost;
+    }
+
+    /// Appends a particle of body `body` at body-frame offset `local`, with
+    /// its body-frame ghost node.
+    #[allow(clippy::too_many_arguments)]
+    pub fn push_body(
+        &mut self,
+        body: u32,
+        local: Vector,
+        ghost: Vector,
+        pos: Vector,
+        rho: f64,
+        mass: f64,
+    ) {
         self.push(Kind::Body, pos, rho, mass);
         let last = self.len() - 1;
         self.body[last] = body;
         self.local[last] = local;
+        self.ghost[last] = ghost;
     }
 
     /// How many particles of each kind: (fluid, wall, body).

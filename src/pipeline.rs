@@ -107,6 +107,14 @@ pub struct Pipeline {
     pub ubar: Vec<Vector>,
     /// What the terms carry between steps.
     pub state: TermState,
+    /// The rigid motion of each body, set by the simulation before each
+    /// momentum pass when a boundary model needs it.
+    pub body_motion: Vec<boundary::RigidMotion>,
+    /// The velocity the viscous terms see (`Fields::vel_seen`), written by
+    /// the boundary pass (empty with DBC alone, which uses `vel_half`).
+    vel_seen: Vec<Vector>,
+    /// The boundary pass's output (scratch).
+    extrapolated: Vec<Option<boundary::Extrapolated>>,
 }
 
 impl Pipeline {
@@ -130,6 +138,9 @@ impl Pipeline {
             volume: Vec::new(),
             ubar: Vec::new(),
             state: TermState::default(),
+            body_motion: Vec::new(),
+            vel_seen: Vec::new(),
+            extrapolated: Vec::new(),
         }
     }
 
@@ -146,6 +157,14 @@ impl Pipeline {
     /// The passes and terms this pipeline runs, in order.
     pub fn terms(&self) -> Vec<&'static str> {
         let mut t = self.scheme.names();
+        if self.boundary.has_pass() {
+            // The boundary pass runs between the eos and momentum passes.
+            let at = t
+                .iter()
+                .position(|n| *n == "eos")
+                .map_or(t.len(), |i| i + 1);
+            t.insert(at, "boundary_extrapolation");
+        }
         if self.bodies {
             t.push("body");
         }
@@ -198,6 +217,9 @@ impl Pipeline {
     /// filter pass must have run on the same state.
     pub fn momentum(&mut self, ps: &mut Particles, nb: &Neighbours) {
         self.eos_pass(ps);
+        if self.boundary.has_pass() {
+            self.boundary_pass(ps, nb);
+        }
         let scheme = self.scheme;
         momentum_terms!(scheme, |terms| {
             with_kernel!(self, k => momentum(&k, terms, self, ps, nb))
@@ -214,6 +236,35 @@ impl Pipeline {
     pub fn restore(&mut self, d: &mut crate::checkpoint::Decoder, n: usize) -> Result<(), String> {
         self.state = TermState::restore(d, n, true)?;
         Ok(())
+    }
+
+    /// The boundary pass (docs/method.md §8): the density, pressure and
+    /// viscous velocity of the wall and body particles of every model but
+    /// DBC, from the fluid at the current densities and pressures.
+    pub fn boundary_pass(&mut self, ps: &mut Particles, nb: &Neighbours) {
+        let fluid = boundary::FluidConstants {
+            rho0: self.rho0,
+            c: self.c,
+            eos: self.eos,
+            gravity: self.gravity,
+        };
+        let (mut vel_seen, mut out) = (
+            std::mem::take(&mut self.vel_seen),
+            std::mem::take(&mut self.extrapolated),
+        );
+        let b = self.boundary.clone();
+        with_kernel!(self, k => b.extrapolate(
+            &k,
+            &fluid,
+            ps,
+            nb,
+            &self.body_motion,
+            &mut self.p_rho2,
+            &mut vel_seen,
+            &mut out,
+        ));
+        self.vel_seen = vel_seen;
+        self.extrapolated = out;
     }
 
     /// V_b = m_b / rho_b of every particle at the current densities.
@@ -249,6 +300,11 @@ impl Pipeline {
         Fields {
             pos: &ps.pos,
             vel: &ps.vel_half,
+            vel_seen: if self.boundary.has_pass() {
+                &self.vel_seen
+            } else {
+                &ps.vel_half
+            },
             rho: &ps.rho,
             mass: &ps.mass,
             kind: &ps.kind,
@@ -399,6 +455,7 @@ fn momentum<K: Kernel, T: PairTerm<Vector>>(
                 return;
             }
             let own = own(&f, f.p_rho2[a], a);
+            let u_seen = f.vel_seen[a];
             // A body particle feels only fluid and walls (docs/method.md §4).
             let body_a = (f.kind[a] == Kind::Body) as i32 as f64;
             let mut sum = Vector::zeros();
@@ -416,7 +473,7 @@ fn momentum<K: Kernel, T: PairTerm<Vector>>(
                         b,
                         r_ab,
                         r2,
-                        u_ab: own.u - f.vel[b],
+                        u_ab: u_seen - f.vel_seen[b],
                         grad: r_ab * (keep * g),
                         w: 0.0,
                     };

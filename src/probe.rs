@@ -41,16 +41,53 @@ fn measure(scene: &Scene, sim: &Simulation, probe: &Probe) -> f64 {
     let (x0, y0) = scene.tank.as_ref().map_or((0.0, 0.0), |t| (t.x0, t.y0));
     match probe {
         Probe::Front => fluid().map(|i| ps.pos[i].x + half - x0).fold(0.0, f64::max),
-        Probe::ColumnHeight => fluid()
-            .filter(|&i| ps.pos[i].x < x0 + dx)
-            .map(|i| ps.pos[i].y + half - y0)
-            .fold(0.0, f64::max),
+        Probe::ColumnHeight => column_height(fluid().map(|i| &ps.pos[i]), x0, y0, dx),
         Probe::PenetrationDepth => {
             let b = &sim.bodies[0];
             b.initial_centre.y - b.centre.y
         }
         Probe::Pressure { x, y, .. } => pressure_at(scene, sim, Vector::new(*x, *y)),
     }
+}
+
+/// The width of the strip at the back wall that `column_height` reads, in dx.
+pub const COLUMN_STRIP: usize = 4;
+/// The fluid particles a row of that strip must hold to count as bulk water.
+pub const COLUMN_ROW_MIN: usize = 2;
+
+/// The height of the bulk water column at the back wall x0, above the floor
+/// y0 (m). The strip x0 <= x < x0 + 4 dx is cut into rows of height dx; a
+/// row is filled when it holds at least 2 fluid particles (half of the 4 of
+/// a full row). The height is the top of the filled rows counted upwards
+/// without a gap from the first filled row, which must be one of the two
+/// lowest (a boundary model may keep the water up to about a dx off the
+/// floor). A film clinging to the wall (one particle per row) or drops
+/// above a gap cannot set it; 0 when the strip holds no bulk water.
+pub fn column_height<'a>(
+    fluid: impl Iterator<Item = &'a Vector>,
+    x0: f64,
+    y0: f64,
+    dx: f64,
+) -> f64 {
+    let mut rows: Vec<usize> = Vec::new();
+    for x in fluid {
+        let (u, v) = ((x.x - x0) / dx, (x.y - y0) / dx);
+        if (0.0..COLUMN_STRIP as f64).contains(&u) && v >= 0.0 {
+            let j = v as usize;
+            if j >= rows.len() {
+                rows.resize(j + 1, 0);
+            }
+            rows[j] += 1;
+        }
+    }
+    let Some(first) = rows.iter().take(2).position(|&n| n >= COLUMN_ROW_MIN) else {
+        return 0.0;
+    };
+    let filled = rows[first..]
+        .iter()
+        .take_while(|&&n| n >= COLUMN_ROW_MIN)
+        .count();
+    (first + filled) as f64 * dx
 }
 
 /// Shepard-normalised SPH interpolation of the pressure over fluid particles:

@@ -89,7 +89,8 @@ pub fn particles(scene: &Scene) -> Particles {
         for (x, area) in boundary::tank_walls(t.width, t.height, dx) {
             let x = x + origin;
             let rho = ambient(&x);
-            ps.push(Kind::Wall, x, rho, rho * area);
+            let ghost = boundary::layout::tank_ghost(&x, t.x0, t.y0, t.width);
+            ps.push_wall(x, ghost, rho, rho * area);
         }
     }
     for (k, body) in bodies.iter().enumerate() {
@@ -97,7 +98,8 @@ pub fn particles(scene: &Scene) -> Particles {
             let r = body.rotate(&local);
             let x = body.centre + r;
             let rho = ambient(&x);
-            ps.push_body(k as u32, local, x, rho, rho * area);
+            let ghost = body.shape.ghost(&local, dx);
+            ps.push_body(k as u32, local, ghost, x, rho, rho * area);
             let last = ps.len() - 1;
             ps.vel[last] = body.vel + Vector::new(-r.y, r.x) * body.omega;
         }

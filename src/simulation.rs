@@ -300,6 +300,23 @@ impl Simulation {
             self.timings.filter += t0.elapsed();
         }
         let t0 = Instant::now();
+        if self.pipeline.boundary.has_pass() {
+            let g = self.pipeline.gravity;
+            self.pipeline.body_motion = self
+                .bodies
+                .iter()
+                .map(|b| {
+                    let (acc, alpha) = b.acceleration(&g);
+                    crate::boundary::RigidMotion {
+                        centre: b.centre,
+                        angle: b.angle,
+                        acc,
+                        alpha,
+                        omega: b.omega_half,
+                    }
+                })
+                .collect();
+        }
         self.pipeline
             .momentum(&mut self.particles, &self.neighbours);
         self.timings.momentum += t0.elapsed();

@@ -127,3 +127,16 @@ fn the_neighbour_skin_changes_results_only_by_round_off() {
         assert!((with_skin.t - no_skin.t).abs() < 1e-12 * no_skin.t);
     }
 }
+
+/// The boundary models' pass (walls and a moving body), thread-blind.
+#[test]
+fn boundary_models_are_identical_on_one_and_two_threads() {
+    for set in [
+        &["boundary=adami"][..],
+        &["boundary=mdbc", "density_diffusion=fourtakas"][..],
+    ] {
+        let mut set = set.to_vec();
+        set.extend(["dx=0.02", "t_end=0.33", "output_every=0.001"]);
+        same_for_one_and_two_threads("water_entry_half_buoyant.rhai", &set);
+    }
+}

@@ -84,7 +84,14 @@ fn awkward(n: usize) -> Particles {
         let v = |j: usize| odd[(k + j) % odd.len()];
         let x = Vector::new(v(0), v(1));
         if kind == Kind::Body {
-            ps.push_body((k % 2) as u32, Vector::zeros(), x, v(2), 1.0);
+            ps.push_body(
+                (k % 2) as u32,
+                Vector::zeros(),
+                Vector::zeros(),
+                x,
+                v(2),
+                1.0,
+            );
         } else {
             ps.push(kind, x, v(2), 1.0);
         }

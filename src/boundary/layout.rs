@@ -45,3 +45,12 @@ pub fn tank_walls(width: f64, height: f64, dx: f64) -> Vec<(Vector, f64)> {
     }
     out
 }
+
+/// The ghost node of a wall particle at `x` outside the tank
+/// [x0, x0 + width] x [y0, oo): its mirror through the nearest point of the
+/// tank's inner faces (the face for a particle behind a wall or the floor,
+/// the corner point for one in a corner block: the diagonal).
+pub fn tank_ghost(x: &Vector, x0: f64, y0: f64, width: f64) -> Vector {
+    let q = Vector::new(x.x.clamp(x0, x0 + width), x.y.max(y0));
+    q * 2.0 - x
+}

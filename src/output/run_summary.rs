@@ -83,6 +83,7 @@ pub fn blank(scene: &Scene) -> Summary {
         particles: Counts::default(),
         particle_steps_per_second: 0.0,
         model: scene.model.label(),
+        boundary: crate::boundary::Boundary::new(scene).label(),
         terms: crate::pipeline::Pipeline::new(scene)
             .terms()
             .iter()

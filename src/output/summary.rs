@@ -61,6 +61,8 @@ pub struct Summary {
     pub particle_steps_per_second: f64,
     /// The model solved, e.g. "ns" or "lans(difference, advect u) + XSPH 0.5".
     pub model: String,
+    /// The boundary model(s), e.g. "dbc" or "adami (no_slip)".
+    pub boundary: String,
     pub terms: Vec<String>,
     pub params: serde_json::Value,
     pub errors: Vec<ErrorEntry>,

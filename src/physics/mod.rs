@@ -37,6 +37,10 @@ pub struct Fields<'a> {
     pub pos: &'a [Vector],
     /// The velocities the passes see (the leapfrog's half-step velocity).
     pub vel: &'a [Vector],
+    /// The velocities the viscous terms see: `vel`, but for the wall and
+    /// body particles of a boundary model that gives them another
+    /// (Adami's no-slip and free-slip velocities, docs/method.md eq. 8.3).
+    pub vel_seen: &'a [Vector],
     pub rho: &'a [f64],
     pub mass: &'a [f64],
     pub kind: &'a [Kind],
@@ -66,7 +70,8 @@ pub struct Pair {
     /// r_ab = r_a - r_b and its square.
     pub r_ab: Vector,
     pub r2: f64,
-    /// u_ab = u_a - u_b.
+    /// u_ab = u_a - u_b (in the momentum pass, with the velocities the
+    /// viscous terms see, `Fields::vel_seen`).
     pub u_ab: Vector,
     /// grad_a W_ab (the momentum pass zeroes it for a body-body pair).
     pub grad: Vector,

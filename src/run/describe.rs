@@ -70,6 +70,10 @@ pub fn describe(scene: &Scene) -> String {
         );
     }
     s += &format!("model        {}\n", scene.model.label());
+    s += &format!(
+        "boundary     {}\n",
+        crate::boundary::Boundary::new(scene).label()
+    );
     for w in scene.warnings() {
         s += &format!("warning      {w}\n");
     }

@@ -15,6 +15,7 @@
 
 mod args;
 mod arithmetic;
+mod boundary;
 mod diagnostics;
 mod fluid;
 mod geometry;
@@ -46,6 +47,7 @@ struct Builder {
     kernel: Option<(KernelKind, f64)>,
     fluid: Fluid,
     model: Model,
+    boundary: Option<crate::boundary::Model>,
     tank: Option<Tank>,
     blocks: Vec<Block>,
     bodies: Vec<BodySpec>,
@@ -97,7 +99,7 @@ use Forms::{Own, Positive};
 
 /// Every function of the scene language, and how it is registered: the
 /// one list of them (for registration, suggestions and docs).
-const TABLE: [(&str, Forms); 36] = [
+const TABLE: [(&str, Forms); 37] = [
     ("param", Own(param::param)),
     (
         "spacing",
@@ -140,6 +142,7 @@ const TABLE: [(&str, Forms); 36] = [
         },
     ),
     ("xsph", Own(model::xsph)),
+    ("boundary", Own(boundary::boundary)),
     ("tank", Own(geometry::tank)),
     ("fluid_block", Own(geometry::fluid_block)),
     ("body", Own(geometry::body)),
@@ -219,8 +222,8 @@ const TABLE: [(&str, Forms); 36] = [
 
 /// Every function the scene language registers (for suggestions and docs):
 /// the names of `TABLE`, in its order.
-pub const FUNCTIONS: [&str; 36] = {
-    let mut names = [""; 36];
+pub const FUNCTIONS: [&str; 37] = {
+    let mut names = [""; 37];
     let mut i = 0;
     while i < TABLE.len() {
         names[i] = TABLE[i].0;

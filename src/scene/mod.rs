@@ -86,9 +86,10 @@ pub enum Probe {
     /// Surge front (m): the largest x reached by the fluid (the leading
     /// particle's centre plus dx/2), measured from the tank's back wall.
     Front,
-    /// Water height at the back wall (m): the top of the highest fluid
-    /// particle within one dx of the back wall (its centre plus dx/2),
-    /// above the tank's floor.
+    /// Height of the bulk water column at the back wall (m), above the
+    /// tank's floor: the top of the rows of height dx, within 4 dx of the
+    /// wall, that hold at least 2 fluid particles, counted up from the
+    /// floor without a gap (`probe::column_height`).
     ColumnHeight,
     /// How far the first body has moved down since the start (m): for a
     /// body that starts touching the surface, the depth of its lowest point
@@ -214,6 +215,9 @@ pub struct Scene {
     pub fluid: Fluid,
     /// The equations solved (NS or LANS) and the stabilisers.
     pub model: Model,
+    /// The boundary model of the tank, and of every body without its own
+    /// (`boundary(...)`; default DBC).
+    pub boundary: crate::boundary::Model,
     pub tank: Option<Tank>,
     pub blocks: Vec<Block>,
     pub bodies: Vec<BodySpec>,
@@ -259,6 +263,8 @@ pub struct SourceLines {
     pub probes: Vec<Line>,
     /// `max_wall_penetration(depth)`.
     pub max_wall_penetration: Option<Line>,
+    /// `boundary(name)`.
+    pub boundary: Option<Line>,
 }
 
 impl SourceLines {
@@ -528,6 +534,27 @@ impl Scene {
         let err = |line: Line, msg: String| InputError::new(&self.file, msg).line(line);
         let at = SourceLines::or_first;
         let lines = &self.lines;
+        // mDBC's first-order extrapolation feeds the fluid's density noise
+        // back into the walls; without density diffusion still water in a
+        // tank goes unstable within half a second (measured).
+        let mdbc = self.boundary == crate::boundary::Model::Mdbc
+            || self
+                .bodies
+                .iter()
+                .any(|b| b.boundary == Some(crate::boundary::Model::Mdbc));
+        if mdbc && self.model.density_diffusion.is_none() {
+            let line = self
+                .bodies
+                .iter()
+                .find(|b| b.boundary == Some(crate::boundary::Model::Mdbc))
+                .map(|b| b.line)
+                .unwrap_or(at(lines.boundary));
+            return Err(err(
+                line,
+                "the \"mdbc\" boundary needs density diffusion: without it the extrapolated wall density amplifies the fluid's density noise and still water goes unstable".into(),
+            )
+            .hint("add density_diffusion(\"fourtakas\", 0.1), or choose boundary(\"adami\")"));
+        }
         // A tank with a body and no water is a dry drop onto the floor,
         // and water without a tank a free blob; with neither fluid nor
         // body there is nothing to move.

@@ -138,7 +138,7 @@ pub(super) fn body(engine: &mut Engine, b: &Shared, name: &'static str) {
 }
 
 /// The keys `body(#{...})` takes.
-const BODY_KEYS: [&str; 15] = [
+const BODY_KEYS: [&str; 16] = [
     "shape",
     "x",
     "y",
@@ -154,6 +154,7 @@ const BODY_KEYS: [&str; 15] = [
     "omega",
     "translation",
     "rotation",
+    "boundary",
 ];
 
 fn body_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<BodySpec> {
@@ -246,6 +247,13 @@ fn body_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<BodySpec> 
         omega: number("omega", Some(0.0))?,
         translation: motion("translation")?,
         rotation: motion("rotation")?,
+        boundary: match get("boundary") {
+            None => None,
+            Some(v) => {
+                let name = text(ctx, v, "body", "boundary")?;
+                Some(super::boundary::model_named(ctx, "body", &name, None)?)
+            }
+        },
         line: line_of(ctx),
     })
 }

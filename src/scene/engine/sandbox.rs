@@ -177,6 +177,7 @@ fn finish(b: Builder, path: &Path) -> Result<Scene, InputError> {
         comparisons: b.comparisons,
         health: b.health,
         model: b.model,
+        boundary: b.boundary.unwrap_or(crate::boundary::Model::Dbc),
         jitter: b.jitter,
         sweep: b.sweep,
         expect: b.expect,
