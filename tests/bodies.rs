@@ -4,22 +4,10 @@
 
 mod common;
 
+use common::{column, scene_from};
 use splashdown::body::Shape;
 use splashdown::output::series;
-use splashdown::scene::load_source;
 use std::f64::consts::PI;
-use std::path::Path;
-
-fn scene_from(source: &str, dir: &Path) -> splashdown::Scene {
-    let path = dir.join("scene.rhai");
-    std::fs::write(&path, source).unwrap();
-    load_source(source, &path, &Default::default()).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn column(data: &(Vec<String>, Vec<Vec<f64>>), name: &str) -> Vec<f64> {
-    let i = data.0.iter().position(|c| c == name).unwrap();
-    data.1.iter().map(|r| r[i]).collect()
-}
 
 /// With no fluid a body flies ballistically: the leapfrog is exact for a
 /// constant acceleration, so the centre follows x0 + u t, y0 + v t - g t^2/2

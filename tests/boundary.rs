@@ -4,9 +4,8 @@
 
 mod common;
 
+use common::{column, scene_from};
 use splashdown::output::series;
-use splashdown::scene::load_source;
-use std::path::Path;
 
 const MODELS: [&str; 3] = ["dbc", "adami", "mdbc"];
 
@@ -18,17 +17,6 @@ fn extra(model: &str) -> &'static str {
     } else {
         ""
     }
-}
-
-fn scene_from(source: &str, dir: &Path) -> splashdown::Scene {
-    let path = dir.join("scene.rhai");
-    std::fs::write(&path, source).unwrap();
-    load_source(source, &path, &Default::default()).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn column(data: &(Vec<String>, Vec<Vec<f64>>), name: &str) -> Vec<f64> {
-    let i = data.0.iter().position(|c| c == name).unwrap();
-    data.1.iter().map(|r| r[i]).collect()
 }
 
 /// Mean of `v` over the rows where `t >= from`.

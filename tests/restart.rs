@@ -15,7 +15,8 @@ fn scenario(name: &str) -> String {
 }
 
 /// The dam break, coarse (dx = 3 mm, 1,300 particles) and long enough to
-/// be stopped midway: 0.2 s is about 7,000 steps.
+/// be stopped midway: 0.2 s is about 7,000 steps (with its default
+/// boundary, Adami's: the boundary pass across the restart).
 const DAM: (&str, &[&str]) = (
     "dam_break.rhai",
     &["dx=0.003", "t_end=0.2", "vtk_every=0.05"],
@@ -32,6 +33,8 @@ const ENTRY: (&str, &[&str]) = (
         "model=lans",
         "lans_form=difference",
         "advect=ubar",
+        "boundary=mdbc",
+        "density_diffusion=fourtakas",
     ],
 );
 

@@ -60,3 +60,16 @@ impl Lcg {
         2.0 * self.next() - 1.0
     }
 }
+
+/// A scene from a script's text, written as `scene.rhai` into `dir`.
+pub fn scene_from(source: &str, dir: &Path) -> Scene {
+    let path = dir.join("scene.rhai");
+    std::fs::write(&path, source).unwrap();
+    scene::load_source(source, &path, &Default::default()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// One column of a series read by `splashdown::output::series::read`.
+pub fn column(data: &(Vec<String>, Vec<Vec<f64>>), name: &str) -> Vec<f64> {
+    let i = data.0.iter().position(|c| c == name).unwrap();
+    data.1.iter().map(|r| r[i]).collect()
+}
