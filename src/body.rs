@@ -274,8 +274,7 @@ impl Body {
     /// The body-frame offset `local` turned to the current orientation.
     #[inline]
     pub fn rotate(&self, local: &Vector) -> Vector {
-        let (s, c) = self.angle.sin_cos();
-        Vector::new(c * local.x - s * local.y, s * local.x + c * local.y)
+        rotate(self.angle, local)
     }
 
     /// The outline in world coordinates.
@@ -352,6 +351,13 @@ impl Body {
         self.centre += self.vel_half * tau;
         self.angle += self.omega_half * tau;
     }
+}
+
+/// The body-frame offset `local` turned by `angle` (rad) into the world frame.
+#[inline]
+pub fn rotate(angle: f64, local: &Vector) -> Vector {
+    let (s, c) = angle.sin_cos();
+    Vector::new(c * local.x - s * local.y, s * local.x + c * local.y)
 }
 
 /// Places every body particle rigidly (eq. 21): its position from the

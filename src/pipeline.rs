@@ -79,8 +79,8 @@ pub struct Pipeline {
     pub kernel: KernelKind,
     /// Smoothing length h (m).
     pub h: f64,
-    /// The kernel's support (m): the neighbour search radius before the skin.
-    support: f64,
+    /// dx, h, the kernel's support and the default skin (`h` above is its h).
+    pub resolution: crate::kernel::Resolution,
     pub rho0: f64,
     pub c: f64,
     pub mu: f64,
@@ -124,7 +124,7 @@ impl Pipeline {
         Pipeline {
             kernel: scene.kernel,
             h: res.h,
-            support: res.support,
+            resolution: res,
             rho0: f.rho0,
             c: f.c,
             mu: f.mu,
@@ -151,7 +151,7 @@ impl Pipeline {
 
     /// The neighbour search radius before the skin: the kernel's support.
     pub fn support(&self) -> f64 {
-        self.support
+        self.resolution.support
     }
 
     /// The passes and terms this pipeline runs, in order.

@@ -35,7 +35,7 @@ pub fn sample(scene: &Scene, sim: &Simulation) -> Vec<f64> {
 
 fn measure(scene: &Scene, sim: &Simulation, probe: &Probe) -> f64 {
     let ps = &sim.particles;
-    let dx = sim.resolution.dx;
+    let dx = sim.pipeline.resolution.dx;
     let half = 0.5 * dx;
     let fluid = || (0..ps.len()).filter(|&i| ps.kind[i] == Kind::Fluid);
     let (x0, y0) = scene.tank.as_ref().map_or((0.0, 0.0), |t| (t.x0, t.y0));

@@ -62,8 +62,6 @@ pub struct Simulation {
     /// For each body, the largest distance of its particles from its centre (m).
     body_reach: Vec<f64>,
     pub pipeline: Pipeline,
-    /// dx, h, the kernel support and the default skin of the scene.
-    pub resolution: crate::kernel::Resolution,
     /// Simulated time since the start (s).
     pub t: f64,
     pub steps: u64,
@@ -124,7 +122,6 @@ impl Simulation {
             bodies,
             neighbours: Neighbours::default(),
             skin: scene.resolution().skin,
-            resolution: scene.resolution(),
             list_skin: 0.0,
             moved: 0.0,
             rebuilds: 0,
@@ -239,7 +236,7 @@ impl Simulation {
         };
         sim.accounting.datum = d.f64()?;
         sim.energy0 = d.f64()?;
-        let radius = sim.resolution.support + sim.list_skin;
+        let radius = sim.pipeline.support() + sim.list_skin;
         let (grid, order) = crate::neighbours::Grid::build(&sim.built_on, radius);
         if order.iter().enumerate().any(|(i, &o)| o as usize != i) {
             return Err("its neighbour-list positions are not in cell order".into());
@@ -256,7 +253,7 @@ impl Simulation {
     /// skin/2 each.
     fn rebuild(&mut self, skin: f64) {
         let t0 = Instant::now();
-        let radius = self.resolution.support + skin;
+        let radius = self.pipeline.support() + skin;
         let order = self.neighbours.rebuild(&mut self.particles, radius);
         self.built_on.clone_from(&self.particles.pos);
         self.pipeline.state.permute(&order);

@@ -126,8 +126,7 @@ pub struct RigidMotion {
 impl RigidMotion {
     /// The body-frame offset `local` turned to the body's orientation.
     pub fn rotate(&self, local: &Vector) -> Vector {
-        let (s, c) = self.angle.sin_cos();
-        Vector::new(c * local.x - s * local.y, s * local.x + c * local.y)
+        crate::body::rotate(self.angle, local)
     }
 
     /// The acceleration of the body point at `x`:
