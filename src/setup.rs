@@ -3,7 +3,10 @@
 //!
 //! Fluid particles are left out where a body is, and within dx/2 of its
 //! surface, so that no fluid particle starts closer than about dx to a
-//! body particle.
+//! body particle. Around a submerged circle with a model other than DBC the
+//! first layers of fluid are rings that follow the surface instead
+//! ([`fluid_rings`]), so the fluid meets the boundary interface at dx/2 all
+//! round, as the lattice meets a flat wall.
 //!
 //! The initial density follows from the hydrostatic pressure through the
 //! equation of state, rho = EOS^-1(rho0 |g| (surface - y)) (docs/method.md §6),
@@ -49,6 +52,7 @@ pub fn particles(scene: &Scene) -> Particles {
         let amplitude = fraction * dx;
         move || Vector::new(random.symmetric(), random.symmetric()) * amplitude
     });
+    let rings = fluid_rings(scene, &bodies, dx);
     for b in &scene.blocks {
         let nx = (((b.x1 - b.x0) / dx).round() as usize).max(1);
         let ny = (((b.y1 - b.y0) / dx).round() as usize).max(1);
@@ -62,10 +66,21 @@ pub fn particles(scene: &Scene) -> Particles {
                     Some(offset) => site + offset(),
                     None => site,
                 };
-                if !inside_body(&bodies, &x, 0.5 * dx) {
+                let in_rings = rings.iter().any(|z| (x - z.centre).norm() < z.outer);
+                if !in_rings && !inside_body(&bodies, &x, 0.5 * dx) {
                     ps.push(Kind::Fluid, x, rho, rho * sx * sy);
                 }
             }
+        }
+    }
+    for zone in &rings {
+        for (site, area) in zone.sites(dx) {
+            let rho = density(zone.surface, site.y);
+            let x = match jitter.as_mut() {
+                Some(offset) => site + offset(),
+                None => site,
+            };
+            ps.push(Kind::Fluid, x, rho, rho * area);
         }
     }
     // Walls and bodies carry the hydrostatic pressure of the water beside
@@ -105,6 +120,82 @@ pub fn particles(scene: &Scene) -> Particles {
         }
     }
     ps
+}
+
+/// How many rings of fluid follow a submerged circle's surface: enough to
+/// fill a fluid particle's kernel support (3.6 dx for the seed's Gaussian)
+/// next to the body, so the lattice's staircase lies beyond it.
+pub const FLUID_RINGS: usize = 4;
+
+/// The fluid next to a circle (docs/method.md eq. 6.2): rings at
+/// R + (k + 1/2) dx, k < FLUID_RINGS,
+/// each ring's particles sharing the annulus of width dx around it, in a
+/// block whose free surface is `surface`. The lattice gives way inside
+/// `outer` = R + FLUID_RINGS dx; on average it leaves out the annulus's
+/// area, so the fluid's volume is kept.
+struct FluidRings {
+    centre: Vector,
+    radius: f64,
+    outer: f64,
+    surface: f64,
+}
+
+impl FluidRings {
+    fn sites(&self, dx: f64) -> Vec<(Vector, f64)> {
+        let mut out = Vec::new();
+        for k in 0..FLUID_RINGS {
+            let r = self.radius + (k as f64 + 0.5) * dx;
+            let n = ((2.0 * std::f64::consts::PI * r / dx).round() as usize).max(1);
+            let area = 2.0 * std::f64::consts::PI * r * dx / n as f64;
+            for i in 0..n {
+                let phi = 2.0 * std::f64::consts::PI * (i as f64 + 0.5) / n as f64;
+                out.push((
+                    self.centre + Vector::new(r * phi.cos(), r * phi.sin()),
+                    area,
+                ));
+            }
+        }
+        out
+    }
+}
+
+/// The ring zones of a scene: one per circle whose boundary model is not
+/// DBC (the seed's layout stays as published) and whose zone lies wholly in
+/// one fluid block, under its surface and clear of the tank's walls and of
+/// every other body and its rings. Other bodies keep the lattice cut at dx/2.
+fn fluid_rings(scene: &Scene, bodies: &[Body], dx: f64) -> Vec<FluidRings> {
+    let mut out: Vec<FluidRings> = Vec::new();
+    for (k, (spec, body)) in scene.bodies.iter().zip(bodies).enumerate() {
+        let crate::body::Shape::Circle { radius } = body.shape else {
+            continue;
+        };
+        if spec.boundary.unwrap_or(scene.boundary) == boundary::Model::Dbc {
+            continue;
+        }
+        let (c, outer) = (body.centre, radius + FLUID_RINGS as f64 * dx);
+        let block = scene.blocks.iter().find(|b| {
+            c.x - outer >= b.x0
+                && c.x + outer <= b.x1
+                && c.y - outer >= b.y0
+                && c.y + outer <= b.y1.min(b.surface)
+        });
+        let Some(block) = block else { continue };
+        let clear_of_others = bodies.iter().enumerate().all(|(j, other)| {
+            j == k || {
+                let reach = outer + other.shape.bounding_radius() + (FLUID_RINGS + 1) as f64 * dx;
+                (other.centre - c).norm() > reach
+            }
+        });
+        if clear_of_others {
+            out.push(FluidRings {
+                centre: c,
+                radius,
+                outer,
+                surface: block.surface,
+            });
+        }
+    }
+    out
 }
 
 /// SplitMix64: a small deterministic generator for the jittered start.

@@ -127,3 +127,53 @@ fn a_box_released_at_its_draft_stays_there() {
         }
     }
 }
+
+/// A fixed cylinder (R = 5 cm) fully submerged in still water 0.3 m deep,
+/// dx = 1 cm, with Fourtakas delta-SPH: the fluid's force on it, the sum
+/// over its particles (eqs. 19-20), averaged over 0.3-0.6 s, is Archimedes' rho0 g
+/// pi R^2 upward within 1 % with Adami and mDBC. (DBC, whose gap makes the
+/// body act larger, gives +9.4 % here; docs/method.md §8.)
+#[test]
+fn a_submerged_cylinder_feels_archimedes_buoyancy() {
+    let (rho0, g, r) = (1000.0, 9.81, 0.05);
+    let archimedes = rho0 * g * std::f64::consts::PI * r * r;
+    for model in ["adami", "mdbc"] {
+        let dir = tempfile::tempdir().unwrap();
+        let scene = scene_from(
+            &format!(
+                r#"
+                spacing(0.01);
+                density(1000.0);
+                viscosity(1.0e-3);
+                gravity(0.0, -9.81);
+                sound_speed(25.0);
+                density_diffusion("fourtakas", 0.1);
+                boundary("{model}");
+                tank(0.4, 0.4);
+                fluid_block(0.0, 0.0, 0.4, 0.3);
+                body(#{{ shape: "circle", radius: {r}, x: 0.2, y: 0.15, density: 1000.0,
+                        translation: "fixed", rotation: "fixed" }});
+                run_until(0.6);
+                output_every(0.01);
+                "#
+            ),
+            dir.path(),
+        );
+        let out = common::run_in(&scene, dir.path());
+        assert!(out.healthy, "{model}: {:?}", out.summary.reason);
+        let data = series::read(&dir.path().join("series.csv")).unwrap();
+        let t = column(&data, "t");
+        let fy = late_mean(&t, &column(&data, "body_fy"), 0.3);
+        let fx = late_mean(&t, &column(&data, "body_fx"), 0.3);
+        let relative = fy / archimedes - 1.0;
+        println!(
+            "{model}: mean force ({fx:.3}, {fy:.3}) N/m against rho0 g pi R^2 = {archimedes:.3} N/m ({:+.2} %)",
+            100.0 * relative
+        );
+        assert!(
+            relative.abs() < 0.01,
+            "{model}: buoyancy off by {relative:+.4}"
+        );
+        assert!(fx.abs() < 0.01 * archimedes, "{model}: side force {fx} N/m");
+    }
+}
