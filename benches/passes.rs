@@ -13,6 +13,9 @@
 //! - `momentum_artificial_viscosity`: eq. 7 plus Monaghan's term;
 //! - `integrate`: the leapfrog's kicks, drifts and density update of one
 //!   step (`integrator`), no neighbour sweep;
+//! - `boundary_adami`, `boundary_mdbc`: the boundary pass of each model
+//!   (docs/method.md §8) over the tank's wall particles (DBC has none);
+//!   mDBC with the density diffusion it requires;
 //! - `body_reduction`: the force and torque sums of eqs. 19 and 20 over a
 //!   submerged cylinder's particles (the scene with `body = true`).
 //!
@@ -86,6 +89,23 @@ fn passes(c: &mut Criterion) {
                 b.iter(|| {
                     pl.momentum(&mut ps, black_box(&list));
                     black_box(&ps.acc);
+                })
+            });
+        }
+        let boundary_cases: [(&str, &[(&str, &str)]); 2] = [
+            ("boundary_adami", &[("boundary", "adami")]),
+            (
+                "boundary_mdbc",
+                &[("boundary", "mdbc"), ("density_diffusion", "fourtakas")],
+            ),
+        ];
+        for (name, set) in boundary_cases {
+            let (mut ps, list, mut pl) = setup_with(target, "gaussian", set);
+            pl.eos_pass(&mut ps);
+            group.bench_function(id(name), |b| {
+                b.iter(|| {
+                    pl.boundary_pass(&mut ps, black_box(&list));
+                    black_box(&ps.p);
                 })
             });
         }

@@ -84,7 +84,10 @@ compare(#{
 
 // The project's headline chart: `splashdown sweep` on this scene, with no
 // --vary, runs every variant at every spacing (D/dx = 5.5 to 22) and
-// plots each error against the wall time it cost.
+// plots each error against the wall time it cost. The first five keep the
+// seed's walls (DBC); the boundary models follow (docs/method.md §8), with
+// and without delta-SPH, and the seed's comparison of NS and LANS (both
+// forms) is repeated with Adami walls, where the gap at the body is gone.
 sweep(#{
     dx: [0.02, 0.014, 0.01, 0.007, 0.005],
     variants: [
@@ -93,5 +96,10 @@ sweep(#{
         #{ label: "LANS, difference form", model: "lans", lans_form: "difference" },
         #{ label: "NS + delta-SPH (Fourtakas)", model: "ns", density_diffusion: "fourtakas" },
         #{ label: "NS + artificial viscosity", model: "ns", alpha: 0.01 },
+        #{ label: "NS, Adami walls", model: "ns", boundary: "adami" },
+        #{ label: "NS + delta-SPH, Adami walls", model: "ns", boundary: "adami", density_diffusion: "fourtakas" },
+        #{ label: "NS + delta-SPH, mDBC walls", model: "ns", boundary: "mdbc", density_diffusion: "fourtakas" },
+        #{ label: "LANS, paper form, Adami walls", model: "lans", lans_form: "paper", boundary: "adami" },
+        #{ label: "LANS, difference form, Adami walls", model: "lans", lans_form: "difference", boundary: "adami" },
     ],
 });

@@ -86,8 +86,8 @@ pub struct Simulation {
     /// Stop when (E - E0) / E0 exceeds this (checked every step).
     pub max_energy_drift: Option<f64>,
     /// Stop when a moving particle is this far (m) beyond the tank's inner
-    /// faces [x0, y0, x1] (checked every step).
-    pub max_wall_penetration: Option<(f64, [f64; 3])>,
+    /// faces [x0, y0, x1, top] (checked every step; `health::beyond_walls`).
+    pub max_wall_penetration: Option<(f64, [f64; 4])>,
 }
 
 impl Simulation {
@@ -115,7 +115,7 @@ impl Simulation {
             scene
                 .tank
                 .as_ref()
-                .map(|t| (d, [t.x0, t.y0, t.x0 + t.width]))
+                .map(|t| (d, [t.x0, t.y0, t.x0 + t.width, t.y0 + t.height]))
         });
         let mut sim = Simulation {
             particles,

@@ -49,6 +49,8 @@ if diffusion != "none" { density_diffusion(diffusion, 0.1); }
 let alpha = param("alpha", 0.0);
 if alpha > 0.0 { artificial_viscosity(alpha); }
 
+// The walls' model: DBC by default; the passes benchmark varies it.
+boundary(param("boundary", "dbc"));
 tank(side, side + margin * dx);
 fluid_block(0.0, 0.0, side, side);
 run_until(1.0);
