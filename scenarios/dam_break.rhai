@@ -38,8 +38,10 @@ compare(#{
     quantity: "front",
     file: "../reference_data/dambreak_martin_moyce_1952_table2_surge_n2_2.csv",
     t_column: "T_n_t_sqrt_g_over_a",
+    t_label: "time T = t √(2g/a) (-)",
     t_scale: sqrt(a / (2.0 * g)),           // t = T sqrt(a / 2g)
     value_column: "Z_over_a",
+    value_label: "surge front Z = z / a (-)",
     value_scale: a,                         // front = Z a
     unit: "m",
 });

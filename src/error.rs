@@ -69,10 +69,13 @@ impl std::error::Error for InputError {}
 pub enum Error {
     /// Bad input (exit status 2).
     Input(InputError),
-    /// An output file could not be written (a bug or a full disk).
+    /// An output file or folder could not be written: a full disk, a
+    /// folder that cannot be made, no permission (exit status 4).
     Io {
         path: PathBuf,
         source: std::io::Error,
+        /// What was being done ("cannot create the folder"), or empty.
+        doing: &'static str,
     },
     /// Any other failure to produce an output (a bug).
     Output(String),
@@ -83,6 +86,16 @@ impl Error {
         Error::Io {
             path: path.to_path_buf(),
             source,
+            doing: "",
+        }
+    }
+
+    /// An output folder that could not be made.
+    pub fn folder(path: &Path, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.to_path_buf(),
+            source,
+            doing: "cannot create the output folder: ",
         }
     }
 
@@ -90,13 +103,56 @@ impl Error {
     pub fn file(path: &Path, e: impl fmt::Display) -> Self {
         Error::Output(format!("{}: {e}", path.display()))
     }
+
+    /// A CSV file that could not be written or read: a failure of the
+    /// file itself (a full disk) stays an [`Error::Io`].
+    pub fn csv(path: &Path, e: csv::Error) -> Self {
+        if !e.is_io_error() {
+            return Error::file(path, e);
+        }
+        match e.into_kind() {
+            csv::ErrorKind::Io(io) => Error::io(path, io),
+            other => Error::file(path, format!("{other:?}")),
+        }
+    }
+
+    /// What to do about an output that could not be written.
+    fn io_hint(path: &Path, e: &std::io::Error) -> String {
+        use std::io::ErrorKind as K;
+        match e.kind() {
+            K::StorageFull | K::QuotaExceeded => {
+                "the disk is full: free some space, or give --out a folder on another disk; what was written so far is kept".into()
+            }
+            K::NotADirectory | K::AlreadyExists => {
+                let file = path
+                    .ancestors()
+                    .skip(1)
+                    .find(|p| p.is_file())
+                    .map_or("a part of the path".into(), |p| p.display().to_string());
+                format!("{file} is a plain file, not a folder: give --out a folder that can be made")
+            }
+            K::PermissionDenied | K::ReadOnlyFilesystem => {
+                "no permission to write there: give --out a folder you can write to".into()
+            }
+            _ => "check the folder exists and can be written to, or give --out another one".into(),
+        }
+    }
 }
 
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Error::Input(e) => e.fmt(f),
-            Error::Io { path, source } => write!(f, "{}: {source}", path.display()),
+            Error::Io {
+                path,
+                source,
+                doing,
+            } => write!(
+                f,
+                "{}: error: {doing}{source}\n  hint: {}",
+                path.display(),
+                Error::io_hint(path, source)
+            ),
             Error::Output(msg) => write!(f, "{msg}"),
         }
     }

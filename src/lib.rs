@@ -52,6 +52,7 @@ pub mod run;
 pub mod scene;
 pub mod setup;
 pub mod simulation;
+pub mod workers;
 
 pub use error::{Error, InputError};
 pub use scene::Scene;

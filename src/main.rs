@@ -3,8 +3,10 @@
 
 use clap::{Parser, Subcommand};
 use splashdown::error::{Error, InputError};
+use splashdown::harness::cases::JobOptions;
 use splashdown::run::{self, RunOptions};
 use splashdown::scene::{self, params::parse_overrides};
+use splashdown::workers::Workers;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -32,7 +34,8 @@ enum Command {
         /// Override a parameter the script declares with param(NAME, DEFAULT).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
-        /// Worker threads (default: all cores). Results do not depend on it.
+        /// Worker threads (default: all cores). Results do not depend on
+        /// it. Above the cores is warned about, above 4 per core refused.
         #[arg(long, value_parser = threads_parser())]
         threads: Option<usize>,
         /// No progress bar and no closing report.
@@ -67,9 +70,14 @@ enum Command {
         /// Output folder (default: runs/stability/).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Worker threads of each run (default: all cores).
+        /// Worker threads of each run (default: the cores shared among
+        /// the --jobs).
         #[arg(long, value_parser = threads_parser())]
         threads: Option<usize>,
+        /// Run up to N cases at once (default 1), the cores shared among
+        /// them; the verdicts do not depend on it.
+        #[arg(long, value_name = "N", value_parser = threads_parser())]
+        jobs: Option<usize>,
     },
     /// Run a scene once per variant and resolution and report error against
     /// wall time (sweep.csv, error_vs_runtime.png, sweep.md).
@@ -86,9 +94,14 @@ enum Command {
         /// Output folder (default: runs/<scene file stem>_sweep/).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Worker threads of each run (default: all cores).
+        /// Worker threads of each run (default: the cores shared among
+        /// the --jobs).
         #[arg(long, value_parser = threads_parser())]
         threads: Option<usize>,
+        /// Run up to N runs at once (default 1), the cores shared among
+        /// them; results but wall times do not depend on it.
+        #[arg(long, value_name = "N", value_parser = threads_parser())]
+        jobs: Option<usize>,
     },
     /// Parse and validate a scene, and print what would run.
     Check {
@@ -115,6 +128,9 @@ fn positive_seconds(s: &str) -> Result<f64, String> {
 
 const EXIT_INPUT: u8 = 2;
 const EXIT_UNSTABLE: u8 = 3;
+/// An output could not be written: a folder that cannot be made, a full
+/// disk, no permission.
+const EXIT_OUTPUT: u8 = 4;
 /// Stopped by Ctrl-C (128 + SIGINT, as shells report it).
 const EXIT_INTERRUPTED: u8 = 130;
 
@@ -144,7 +160,37 @@ fn fail(e: Error) -> ExitCode {
     eprintln!("{e}");
     match e {
         Error::Input(_) => ExitCode::from(EXIT_INPUT),
-        _ => ExitCode::FAILURE,
+        Error::Io { .. } => ExitCode::from(EXIT_OUTPUT),
+        Error::Output(_) => ExitCode::FAILURE,
+    }
+}
+
+/// The runs at once and threads each of `--jobs` and `--threads`, warned
+/// about when they oversubscribe the cores; refused (exit 2) far above.
+fn workers(jobs: Option<usize>, threads: Option<usize>) -> Result<Workers, ExitCode> {
+    match Workers::plan(jobs, threads, splashdown::workers::cores()) {
+        Ok((w, warning)) => {
+            if let Some(warning) = warning {
+                eprintln!("warning: {warning}");
+            }
+            Ok(w)
+        }
+        Err((message, hint)) => {
+            eprintln!("error: {message}\n  hint: {hint}");
+            Err(ExitCode::from(EXIT_INPUT))
+        }
+    }
+}
+
+/// The exit status of a job: 130 when Ctrl-C stopped it, 3 when a run
+/// was not healthy (or a case not as expected), else 0.
+fn job_status(interrupted: bool, healthy: bool) -> ExitCode {
+    if interrupted {
+        ExitCode::from(EXIT_INTERRUPTED)
+    } else if healthy {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(EXIT_UNSTABLE)
     }
 }
 
@@ -173,17 +219,27 @@ fn main() -> ExitCode {
             scenes,
             out,
             threads,
+            jobs,
         } => {
+            let workers = match workers(jobs, threads) {
+                Ok(w) => w,
+                Err(code) => return code,
+            };
             let planned = match splashdown::harness::stability::plan(&scenes) {
                 Ok(p) => p,
                 Err(e) => return fail(e),
             };
             let out = out.unwrap_or_else(|| PathBuf::from("runs/stability"));
             eprintln!("stability: {} cases into {}", planned.len(), out.display());
-            match splashdown::with_threads(threads, || {
-                splashdown::harness::stability::stability(&planned, &out, true)
-            }) {
-                Ok(verdicts) => {
+            on_ctrl_c();
+            let opts = JobOptions {
+                progress: true,
+                workers,
+                stop: Some(&STOP),
+            };
+            match splashdown::harness::stability::stability(&planned, &out, &opts) {
+                Ok(done) => {
+                    let verdicts = done.rows;
                     let bad: Vec<&str> = verdicts
                         .iter()
                         .filter(|v| !v.as_expected)
@@ -200,11 +256,7 @@ fn main() -> ExitCode {
                         },
                         out.display()
                     );
-                    if bad.is_empty() {
-                        ExitCode::SUCCESS
-                    } else {
-                        ExitCode::from(EXIT_UNSTABLE)
-                    }
+                    job_status(done.interrupted, bad.is_empty())
                 }
                 Err(e) => fail(e),
             }
@@ -234,7 +286,12 @@ fn main() -> ExitCode {
             set,
             out,
             threads,
+            jobs,
         } => {
+            let workers = match workers(jobs, threads) {
+                Ok(w) => w,
+                Err(code) => return code,
+            };
             let planned = parse_overrides(&set)
                 .and_then(|base| Ok((base, splashdown::harness::plan::parse_vary(&vary)?)))
                 .map_err(|msg| Error::from(InputError::new(&scene, msg)))
@@ -249,9 +306,13 @@ fn main() -> ExitCode {
                 .unwrap_or_else(|| "scene".into());
             let out = out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{stem}_sweep")));
             eprintln!("sweep: {} runs into {}", planned.len(), out.display());
-            match splashdown::with_threads(threads, || {
-                splashdown::harness::sweep::sweep(&planned, &out, true)
-            }) {
+            on_ctrl_c();
+            let opts = JobOptions {
+                progress: true,
+                workers,
+                stop: Some(&STOP),
+            };
+            match splashdown::harness::sweep::sweep(&planned, &out, &opts) {
                 Ok(outcome) => {
                     eprintln!(
                         "sweep: {} runs, {} unstable; sweep.csv, sweep.md and error_vs_runtime.png in {}",
@@ -259,11 +320,7 @@ fn main() -> ExitCode {
                         outcome.rows.iter().filter(|r| !r.healthy()).count(),
                         out.display()
                     );
-                    if outcome.healthy {
-                        ExitCode::SUCCESS
-                    } else {
-                        ExitCode::from(EXIT_UNSTABLE)
-                    }
+                    job_status(outcome.interrupted, outcome.healthy)
                 }
                 Err(e) => fail(e),
             }
@@ -277,6 +334,10 @@ fn main() -> ExitCode {
             checkpoint_every,
             resume,
         } => {
+            let workers = match workers(None, threads) {
+                Ok(w) => w,
+                Err(code) => return code,
+            };
             let s = match load(&scene, &set) {
                 Ok(s) => s,
                 Err(e) => return fail(e.into()),
@@ -311,7 +372,7 @@ fn main() -> ExitCode {
                 resume: resume.is_some(),
                 stop: Some(&STOP),
             };
-            match splashdown::with_threads(threads, || run::run(&s, &opts)) {
+            match splashdown::with_threads(Some(workers.threads), || run::run(&s, &opts)) {
                 Ok(outcome) => {
                     let sum = &outcome.summary;
                     if !quiet || !outcome.healthy {

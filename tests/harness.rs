@@ -432,3 +432,240 @@ fn the_stability_suite_loads_and_has_every_case_it_documents() {
     let steel = &by_name("steel_entry").scene;
     assert_eq!(steel.bodies[0].velocity[1], -20.0);
 }
+
+/// The pixels of a PNG: width, height and RGB(A) rows.
+fn decode_png(path: &Path) -> (usize, usize, usize, Vec<u8>) {
+    let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let channels = info.color_type.samples();
+    (info.width as usize, info.height as usize, channels, buf)
+}
+
+/// How many groups of dark pixels (tick labels) a chart has beside each
+/// axis: below the x axis past its tick marks, and left of the y axis. The
+/// axes are the row and the column with the most dark pixels (the axis
+/// lines); groups are runs of columns (rows) with ink, 6 px apart or more.
+fn tick_label_groups(path: &Path) -> (usize, usize) {
+    let (w, h, n, px) = decode_png(path);
+    let dark = |x: usize, y: usize| {
+        let i = (y * w + x) * n;
+        px[i] < 110 && px[i + 1] < 110 && px[i + 2] < 110
+    };
+    let axis_row = (0..h)
+        .max_by_key(|&y| (0..w).filter(|&x| dark(x, y)).count())
+        .unwrap();
+    let axis_col = (0..w)
+        .max_by_key(|&x| (0..h).filter(|&y| dark(x, y)).count())
+        .unwrap();
+    let groups = |inked: Vec<bool>| {
+        let (mut count, mut gap) = (0, usize::MAX);
+        for ink in inked {
+            if ink {
+                if gap >= 6 {
+                    count += 1;
+                }
+                gap = 0;
+            } else {
+                gap = gap.saturating_add(1);
+            }
+        }
+        count
+    };
+    let below = (axis_row + 8)..(axis_row + 30).min(h);
+    let x_labels = groups(
+        (axis_col + 1..w)
+            .map(|x| below.clone().any(|y| dark(x, y)))
+            .collect(),
+    );
+    let left = axis_col.saturating_sub(70)..axis_col.saturating_sub(8);
+    let y_labels = groups(
+        (0..axis_row)
+            .map(|y| left.clone().any(|x| dark(x, y)))
+            .collect(),
+    );
+    (x_labels, y_labels)
+}
+
+#[test]
+fn sweep_charts_number_every_axis_whether_narrow_or_wide() {
+    let tmp = tempfile::tempdir().unwrap();
+    // The headline case: errors of 26-31 mm over 1.7-8.5 s, less than a
+    // decade either way; and a sweep spanning decades on both axes.
+    let narrow = [(1.7, 0.0312), (3.9, 0.0281), (2.6, 0.0297), (8.5, 0.0263)];
+    let wide = [(0.5, 0.3), (12.0, 0.02), (300.0, 1.5e-3), (2000.0, 1e-4)];
+    for (name, points) in [("narrow", narrow), ("wide", wide)] {
+        let dir = tmp.path().join(name);
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut csv = String::from(
+            "run,variant,model,dx,model_label,status,steps,wall_seconds,particles_total,particle_steps_per_second,err_ref_rms,reason\n",
+        );
+        for (i, (wall, err)) in points.iter().enumerate() {
+            let (model, dx) = (["ns", "lans"][i / 2], [0.02, 0.015][i % 2]);
+            csv += &format!(
+                "{model}_dx{dx},{model},{model},{dx},{model},ok,100,{wall},1000,1e5,{err},\n"
+            );
+        }
+        std::fs::write(dir.join("sweep.csv"), csv).unwrap();
+        let o = splashdown(&["plot", dir.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let chart = dir.join("error_vs_runtime.png");
+        assert!(is_png(&chart));
+        let (x, y) = tick_label_groups(&chart);
+        assert!(x >= 3, "{name}: {x} tick labels under the x axis");
+        assert!(y >= 3, "{name}: {y} tick labels left of the y axis");
+    }
+}
+
+/// A sweep table without its wall-time columns, which alone may differ
+/// between two sweeps of one plan (serial or parallel, sharded or not).
+fn without_wall_times(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    const WALL: [&str; 2] = ["wall_seconds", "particle_steps_per_second"];
+    let (header, rows) = read_csv(path);
+    let keep: Vec<usize> = (0..header.len())
+        .filter(|&i| !WALL.contains(&header[i].as_str()))
+        .collect();
+    let pick = |r: &[String]| keep.iter().map(|&i| r[i].clone()).collect::<Vec<_>>();
+    (pick(&header), rows.iter().map(|r| pick(r)).collect())
+}
+
+#[test]
+fn parallel_sweep_gives_the_serial_sweeps_results() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = write(tmp.path(), "still.rhai", STILL);
+    let mut tables = Vec::new();
+    for jobs in ["1", "2"] {
+        let out = tmp.path().join(format!("jobs{jobs}"));
+        let o = splashdown(&[
+            "sweep",
+            scene.to_str().unwrap(),
+            "--vary",
+            "dx=0.04,0.03",
+            "--vary",
+            "c=20,30",
+            "--jobs",
+            jobs,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let md = std::fs::read_to_string(out.join("sweep.md")).unwrap();
+        assert!(md.contains(&format!("{jobs} at a time")), "{md}");
+        tables.push(without_wall_times(&out.join("sweep.csv")));
+    }
+    assert_eq!(tables[0].1.len(), 4);
+    assert!(tables[0].0.iter().any(|h| h == "steps"));
+    assert_eq!(tables[0], tables[1]);
+}
+
+#[test]
+fn thread_counts_far_above_the_cores_are_refused_and_above_them_warned() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = write(tmp.path(), "still.rhai", STILL);
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let scene = scene.to_str().unwrap();
+    let out = tmp.path().join("out");
+    let out = out.to_str().unwrap();
+    let far = (100 * cores).to_string();
+    for args in [
+        vec!["run", scene, "--threads", &far, "--out", out],
+        vec![
+            "sweep",
+            scene,
+            "--vary",
+            "dx=0.04",
+            "--threads",
+            &far,
+            "--out",
+            out,
+        ],
+        vec![
+            "sweep", scene, "--vary", "dx=0.04", "--jobs", &far, "--out", out,
+        ],
+    ] {
+        let o = splashdown(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("hint:"), "{}", stderr(&o));
+        assert!(!Path::new(out).exists(), "{args:?} ran");
+    }
+    // --jobs 2 x --threads <cores>: more threads than cores, said so.
+    let c = cores.to_string();
+    let o = splashdown(&[
+        "sweep",
+        scene,
+        "--vary",
+        "dx=0.04",
+        "--jobs",
+        "2",
+        "--threads",
+        &c,
+        "--out",
+        out,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let warned = format!("--jobs 2 x --threads {cores} = {} threads", 2 * cores);
+    assert!(stderr(&o).contains(&warned), "{}", stderr(&o));
+}
+
+#[test]
+fn an_output_folder_that_cannot_be_made_is_named_with_a_hint() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = write(tmp.path(), "still.rhai", STILL);
+    let plain = write(tmp.path(), "plain", "not a folder");
+    let out = plain.join("run");
+    let o = splashdown(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!(
+            "{}: error: cannot create the output folder",
+            out.display()
+        )),
+        "{err}"
+    );
+    assert!(
+        err.contains(&format!("hint: {} is a plain file", plain.display())),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_full_disk_ends_with_status_4_and_a_summary_saying_why() {
+    // /dev/full fails every write with "no space left on device".
+    if !Path::new("/dev/full").exists() {
+        eprintln!("no /dev/full here: skipped");
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = write(tmp.path(), "still.rhai", STILL);
+    let out = tmp.path().join("run");
+    std::fs::create_dir_all(&out).unwrap();
+    std::os::unix::fs::symlink("/dev/full", out.join("series.csv")).unwrap();
+    let o = splashdown(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("series.csv") && err.contains("hint: the disk is full"),
+        "{err}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "failed");
+    assert!(
+        summary["reason"].as_str().unwrap().contains("series.csv"),
+        "{summary}"
+    );
+}

@@ -1,17 +1,24 @@
-//! The case loop that `sweep` and `stability` share: every case run in
-//! turn into its own folder, each on every thread of the pool, the job's
-//! table rewritten after each run (a job stopped midway keeps the rows it
-//! finished), and with `progress` a line on stderr before and after each.
+//! The case loop that `sweep` and `stability` share: every case run into
+//! its own folder, up to `jobs` at once, each on its own pool of `threads`
+//! threads; the job's table rewritten after each run (rows in plan order,
+//! so a job stopped midway keeps the rows it finished), and with
+//! `progress` a line on stderr as each starts and ends.
+//!
+//! A run's results do not depend on its thread count or on what runs
+//! beside it, so `--jobs N` changes only the wall times.
 
 use crate::error::Error;
 use crate::run::{self, Outcome, RunOptions};
 use crate::scene::Scene;
+use crate::workers::Workers;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 /// One case of a harness job: a scene to run, and what its run comes to.
-pub trait Case {
+pub trait Case: Sync {
     /// What one run comes to: a row of the job's table.
-    type Row;
+    type Row: Send;
     /// The table rewritten after every run, in the job's folder.
     const TABLE: &'static str;
 
@@ -26,38 +33,129 @@ pub trait Case {
     /// What the progress line says of a row after its run.
     fn told(row: &Self::Row) -> String;
     /// Writes the table of the rows so far to `path`.
-    fn write_table(rows: &[Self::Row], path: &Path) -> Result<(), Error>;
+    fn write_table(rows: &[&Self::Row], path: &Path) -> Result<(), Error>;
 }
 
-/// Runs every case, one after another, into `dir/<name>/` and returns
-/// their rows, in order.
-pub fn run_all<C: Case>(cases: &[C], dir: &Path, progress: bool) -> Result<Vec<C::Row>, Error> {
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let mut rows = Vec::new();
-    for (i, c) in cases.iter().enumerate() {
-        if progress {
-            eprintln!(
-                "[{}/{}] {}{} ...",
-                i + 1,
-                cases.len(),
-                c.name(),
-                c.announce()
-            );
-        }
-        let opts = RunOptions {
-            out: dir.join(c.name()),
+/// How a job runs its cases.
+#[derive(Clone, Copy, Debug)]
+pub struct JobOptions {
+    /// A line on stderr as each case starts and ends.
+    pub progress: bool,
+    /// Runs at once and threads each.
+    pub workers: Workers,
+    /// When this becomes true (Ctrl-C), the runs in progress stop after
+    /// their step with a checkpoint, and no other starts.
+    pub stop: Option<&'static AtomicBool>,
+}
+
+impl Default for JobOptions {
+    fn default() -> Self {
+        JobOptions {
             progress: false,
-            ..RunOptions::default()
-        };
-        let outcome = run::run(c.scene(), &opts)?;
-        let row = c.row(&outcome);
-        if progress {
-            eprintln!("      {}", C::told(&row));
+            workers: Workers {
+                jobs: 1,
+                threads: crate::workers::cores(),
+            },
+            stop: None,
         }
-        rows.push(row);
-        C::write_table(&rows, &dir.join(C::TABLE))?;
     }
-    Ok(rows)
+}
+
+/// What a job's cases came to.
+pub struct Finished<R> {
+    /// The rows of the runs that ended (finished or interrupted), in plan
+    /// order.
+    pub rows: Vec<R>,
+    /// Stopped by `JobOptions::stop`: some runs interrupted or not started.
+    pub interrupted: bool,
+}
+
+/// What the workers share: the next case to take, the rows so far, the
+/// first error.
+struct Shared<R> {
+    rows: Vec<Option<R>>,
+    error: Option<Error>,
+}
+
+/// Runs every case into `dir/<name>/`, up to `opts.workers.jobs` at once,
+/// and returns their rows in plan order. The first error stops every
+/// worker from taking another case and is returned.
+pub fn run_all<C: Case>(
+    cases: &[C],
+    dir: &Path,
+    opts: &JobOptions,
+) -> Result<Finished<C::Row>, Error> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::folder(dir, e))?;
+    let next = AtomicUsize::new(0);
+    let shared = Mutex::new(Shared {
+        rows: (0..cases.len()).map(|_| None).collect(),
+        error: None,
+    });
+    let stopped = || opts.stop.is_some_and(|s| s.load(Ordering::SeqCst));
+    let n = cases.len();
+    let worker = || {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(opts.workers.threads)
+            .build();
+        loop {
+            let failed = shared.lock().map_or(true, |s| s.error.is_some());
+            if failed || stopped() {
+                return;
+            }
+            let i = next.fetch_add(1, Ordering::SeqCst);
+            let Some(c) = cases.get(i) else {
+                return;
+            };
+            if opts.progress {
+                eprintln!("[{}/{n}] {}{} ...", i + 1, c.name(), c.announce());
+            }
+            let run_opts = RunOptions {
+                out: dir.join(c.name()),
+                progress: false,
+                stop: opts.stop,
+                ..RunOptions::default()
+            };
+            let go = || run::run(c.scene(), &run_opts);
+            let outcome = match &pool {
+                Ok(pool) => pool.install(go),
+                Err(_) => go(),
+            };
+            let Ok(mut s) = shared.lock() else {
+                return;
+            };
+            match outcome {
+                Ok(outcome) => {
+                    let row = c.row(&outcome);
+                    if opts.progress {
+                        eprintln!("[{}/{n}] {}: {}", i + 1, c.name(), C::told(&row));
+                    }
+                    s.rows[i] = Some(row);
+                    let done: Vec<&C::Row> = s.rows.iter().flatten().collect();
+                    if let Err(e) = C::write_table(&done, &dir.join(C::TABLE)) {
+                        s.error.get_or_insert(e);
+                    }
+                }
+                Err(e) => {
+                    s.error.get_or_insert(e);
+                }
+            }
+        }
+    };
+    std::thread::scope(|scope| {
+        for _ in 0..opts.workers.jobs.clamp(1, n.max(1)) {
+            scope.spawn(worker);
+        }
+    });
+    let shared = shared
+        .into_inner()
+        .map_err(|_| Error::Output("a run of the job panicked".into()))?;
+    if let Some(e) = shared.error {
+        return Err(e);
+    }
+    Ok(Finished {
+        interrupted: stopped(),
+        rows: shared.rows.into_iter().flatten().collect(),
+    })
 }
 
 /// Writes a job's report `name` (Markdown) into `dir`.

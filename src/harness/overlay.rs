@@ -84,7 +84,7 @@ pub fn plot(dirs: &[PathBuf], out: &Path) -> Result<Vec<(FinishedRun, Vec<ErrorE
         return Err(Error::Output("plot: give at least one run folder".into()));
     };
     let scene = scene::load(&first.scene_file, &first.overrides)?;
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    std::fs::create_dir_all(out).map_err(|e| Error::folder(out, e))?;
     let columns: Vec<_> = runs.iter().map(|r| move |q: &str| r.column(q)).collect();
     let labelled: Vec<(String, Columns)> = runs
         .iter()

@@ -10,11 +10,12 @@
 //! A script with `variant(...)` lines stands for one case per line instead,
 //! each its parameters and its own verdict.
 
-use super::cases::{self, Case};
+use super::cases::{self, Case, Finished, JobOptions};
 use crate::error::{Error, InputError};
 use crate::output::{plot, series};
 use crate::run::Outcome;
 use crate::scene::{self, params::Overrides, Expect, Scene};
+use crate::workers::Workers;
 use std::path::{Path, PathBuf};
 
 /// One case, loaded and ready.
@@ -177,20 +178,26 @@ impl Case for Planned {
         )
     }
 
-    fn write_table(verdicts: &[Verdict], path: &Path) -> Result<(), Error> {
-        write_csv(verdicts, path)
+    fn write_table(verdicts: &[&Verdict], path: &Path) -> Result<(), Error> {
+        let verdicts: Vec<Verdict> = verdicts.iter().map(|&v| v.clone()).collect();
+        write_csv(&verdicts, path)
     }
 }
 
-/// Runs every case into `dir/<case>/` and writes the verdict table.
-pub fn stability(cases: &[Planned], dir: &Path, progress: bool) -> Result<Vec<Verdict>, Error> {
-    let verdicts = cases::run_all(cases, dir, progress)?;
-    cases::write_report(dir, "stability.md", report(&verdicts))?;
+/// Runs every case into `dir/<case>/` (up to `opts.workers.jobs` at once)
+/// and writes the verdict table.
+pub fn stability(
+    cases: &[Planned],
+    dir: &Path,
+    opts: &JobOptions,
+) -> Result<Finished<Verdict>, Error> {
+    let done = cases::run_all(cases, dir, opts)?;
+    cases::write_report(dir, "stability.md", report(&done.rows, opts.workers))?;
     energy_plot(
         dir,
-        &verdicts.iter().map(|v| v.case.clone()).collect::<Vec<_>>(),
+        &done.rows.iter().map(|v| v.case.clone()).collect::<Vec<_>>(),
     )?;
-    Ok(verdicts)
+    Ok(done)
 }
 
 const COLUMNS: [&str; 14] = [
@@ -212,8 +219,8 @@ const COLUMNS: [&str; 14] = [
 
 /// Writes `stability.csv`.
 pub fn write_csv(verdicts: &[Verdict], path: &Path) -> Result<(), Error> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| Error::file(path, e))?;
-    w.write_record(COLUMNS).map_err(|e| Error::file(path, e))?;
+    let mut w = csv::Writer::from_path(path).map_err(|e| Error::csv(path, e))?;
+    w.write_record(COLUMNS).map_err(|e| Error::csv(path, e))?;
     for v in verdicts {
         w.write_record([
             v.case.clone(),
@@ -231,7 +238,7 @@ pub fn write_csv(verdicts: &[Verdict], path: &Path) -> Result<(), Error> {
             v.bounds.join("; "),
             v.warnings.join("; "),
         ])
-        .map_err(|e| Error::file(path, e))?;
+        .map_err(|e| Error::csv(path, e))?;
     }
     w.flush().map_err(|e| Error::io(path, e))
 }
@@ -251,13 +258,14 @@ pub fn read_cases(dir: &Path) -> Result<Vec<String>, Error> {
 }
 
 /// `stability.md`: the verdict table.
-pub fn report(verdicts: &[Verdict]) -> String {
+pub fn report(verdicts: &[Verdict], workers: Workers) -> String {
     let mut s = String::from("# Stability suite\n\n");
     let good = verdicts.iter().filter(|v| v.as_expected).count();
     s += &format!(
-        "{good} of {} cases got the verdict their script expects; {} threads.\n\n",
+        "{good} of {} cases got the verdict their script expects; {} at a time, {} threads each.\n\n",
         verdicts.len(),
-        rayon::current_num_threads()
+        workers.jobs,
+        workers.threads
     );
     s += "Energy drift: (E - E0) / E0 at the end, with E kinetic + potential + elastic energy of fluid and bodies (negative: dissipated).\n\n";
     s += "| case | expected | status | as expected | steps | simulated (s) | wall (s) | max density dev | energy drift | min dt (s) | dt set by | reason / failed bounds | warned |\n";
@@ -312,8 +320,8 @@ pub fn energy_plot(dir: &Path, cases: &[String]) -> Result<PathBuf, Error> {
     plot::line_plot(
         &path,
         "Energy drift of every stability case",
-        "time since the case's start (s)",
-        "(E - E0) / E0",
+        "time since the case's start t (s)",
+        "energy drift (E - E0)/E0 (-)",
         &curves,
         false,
     )

@@ -4,12 +4,12 @@
 //! convergence of each error and, from three spacings, its Richardson
 //! extrapolation to dx -> 0.
 //!
-//! The runs go one after another, each on every thread of the pool, so the
-//! wall times compare. Every run is loaded and validated before the first
+//! The runs go one after another, each on every core, so the wall times
+//! compare; or, with `--jobs N`, N at once, the cores shared out among them. Every run is loaded and validated before the first
 //! starts, so bad input fails at once; `sweep.csv` is rewritten after each
 //! run, so a sweep stopped midway keeps the rows it finished.
 
-use super::cases::{self, Case};
+use super::cases::{self, Case, JobOptions};
 use super::plan::Planned;
 use super::sweep_report::{plots, report, write_csv};
 use crate::error::Error;
@@ -54,6 +54,8 @@ pub struct Outcome {
     pub rows: Vec<Row>,
     /// Every run stayed healthy.
     pub healthy: bool,
+    /// Stopped by Ctrl-C: a run interrupted (resumable), or some not run.
+    pub interrupted: bool,
 }
 
 impl Case for Planned {
@@ -127,20 +129,27 @@ impl Case for Planned {
         )
     }
 
-    fn write_table(rows: &[Row], path: &Path) -> Result<(), Error> {
-        write_csv(rows, path)
+    fn write_table(rows: &[&Row], path: &Path) -> Result<(), Error> {
+        let rows: Vec<Row> = rows.iter().map(|&r| r.clone()).collect();
+        write_csv(&rows, path)
     }
 }
 
-/// Runs every planned run into `dir/<name>/` and writes the sweep's report.
-pub fn sweep(planned: &[Planned], dir: &Path, progress: bool) -> Result<Outcome, Error> {
-    let rows = cases::run_all(planned, dir, progress)?;
+/// Runs every planned run into `dir/<name>/` (up to `opts.workers.jobs` at
+/// once) and writes the sweep's report.
+pub fn sweep(planned: &[Planned], dir: &Path, opts: &JobOptions) -> Result<Outcome, Error> {
+    let done = cases::run_all(planned, dir, opts)?;
+    let rows = done.rows;
     plots(&rows, dir)?;
     cases::write_report(
         dir,
         "sweep.md",
-        report(&rows, planned.first().map(|p| &p.scene)),
+        report(&rows, planned.first().map(|p| &p.scene), opts.workers),
     )?;
     let healthy = rows.iter().all(Row::healthy);
-    Ok(Outcome { rows, healthy })
+    Ok(Outcome {
+        rows,
+        healthy,
+        interrupted: done.interrupted,
+    })
 }

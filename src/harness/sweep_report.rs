@@ -5,7 +5,9 @@ use super::convergence::{observed_order, richardson};
 use super::sweep::Row;
 use crate::error::Error;
 use crate::output::plot;
+use crate::output::series::{mm, quantity_name};
 use crate::scene::Scene;
+use crate::workers::Workers;
 use std::path::{Path, PathBuf};
 
 /// The error columns of a set of rows, in order of first appearance.
@@ -35,7 +37,7 @@ const RUN_COLUMNS: [&str; 7] = [
 
 /// Writes `sweep.csv`.
 pub fn write_csv(rows: &[Row], path: &Path) -> Result<(), Error> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| Error::file(path, e))?;
+    let mut w = csv::Writer::from_path(path).map_err(|e| Error::csv(path, e))?;
     let errors = error_columns(rows);
     let params: Vec<&str> = rows
         .first()
@@ -50,7 +52,7 @@ pub fn write_csv(rows: &[Row], path: &Path) -> Result<(), Error> {
     }
     header.extend(errors.iter().map(|(c, _)| c.clone()));
     header.push("reason".into());
-    w.write_record(&header).map_err(|e| Error::file(path, e))?;
+    w.write_record(&header).map_err(|e| Error::csv(path, e))?;
     for r in rows {
         let mut rec: Vec<String> = Vec::new();
         for h in &header {
@@ -75,7 +77,7 @@ pub fn write_csv(rows: &[Row], path: &Path) -> Result<(), Error> {
             };
             rec.push(cell);
         }
-        w.write_record(&rec).map_err(|e| Error::file(path, e))?;
+        w.write_record(&rec).map_err(|e| Error::csv(path, e))?;
     }
     w.flush().map_err(|e| Error::io(path, e))
 }
@@ -139,27 +141,50 @@ pub fn read_csv(dir: &Path) -> Result<Vec<Row>, Error> {
     Ok(rows)
 }
 
+/// What a run's summary says of one error: the quantity compared, the
+/// reference, the metric and the unit.
+#[derive(Clone, Debug, Default)]
+struct ErrorMeta {
+    quantity: String,
+    reference: String,
+    metric: String,
+    unit: String,
+}
+
+/// The scene of a run folder's summary, and its errors' meta, each under
+/// "<reference>_<metric>" and "<reference>_<quantity>_<metric>" (the
+/// column names of sweep.csv without `err_`).
+fn summary_meta(dir: &Path) -> (Option<String>, Vec<(String, ErrorMeta)>) {
+    let Ok(text) = std::fs::read_to_string(dir.join("summary.json")) else {
+        return (None, Vec::new());
+    };
+    let Ok(v) = serde_json::from_str::<serde_json::Value>(&text) else {
+        return (None, Vec::new());
+    };
+    let text = |v: &serde_json::Value| v.as_str().unwrap_or("").to_string();
+    let mut out = Vec::new();
+    for e in v["errors"].as_array().into_iter().flatten() {
+        let meta = ErrorMeta {
+            quantity: text(&e["quantity"]),
+            reference: text(&e["reference"]),
+            metric: text(&e["metric"]),
+            unit: text(&e["unit"]),
+        };
+        let (r, q, m) = (&meta.reference, &meta.quantity, &meta.metric);
+        out.push((format!("{r}_{m}"), meta.clone()));
+        out.push((format!("{r}_{q}_{m}"), meta));
+    }
+    (v["scene"].as_str().map(String::from), out)
+}
+
 /// ("<reference>_<metric>" and "<reference>_<quantity>_<metric>", unit) of
 /// a run folder's summary.
 fn unit_of(dir: &Path) -> Vec<(String, String)> {
-    let Ok(text) = std::fs::read_to_string(dir.join("summary.json")) else {
-        return Vec::new();
-    };
-    let Ok(v) = serde_json::from_str::<serde_json::Value>(&text) else {
-        return Vec::new();
-    };
-    let mut out = Vec::new();
-    for e in v["errors"].as_array().into_iter().flatten() {
-        let (r, q, m, u) = (
-            e["reference"].as_str().unwrap_or(""),
-            e["quantity"].as_str().unwrap_or(""),
-            e["metric"].as_str().unwrap_or(""),
-            e["unit"].as_str().unwrap_or("").to_string(),
-        );
-        out.push((format!("{r}_{m}"), u.clone()));
-        out.push((format!("{r}_{q}_{m}"), u));
-    }
-    out
+    summary_meta(dir)
+        .1
+        .into_iter()
+        .map(|(k, m)| (k, m.unit))
+        .collect()
 }
 
 /// A value in its unit, in mm when the unit is m.
@@ -169,12 +194,6 @@ fn shown(value: f64, unit: &str) -> (f64, String) {
     } else {
         (value, unit.to_string())
     }
-}
-
-/// A spacing (m) in mm, without trailing zeros.
-fn mm(dx: f64) -> String {
-    let t = format!("{:.3}", dx * 1e3);
-    t.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 /// The label of a run's point on the chart: its resolution.
@@ -199,6 +218,16 @@ fn variants(rows: &[Row]) -> Vec<&str> {
 /// labelled with its resolution. Returns the files written.
 pub fn plots(rows: &[Row], dir: &Path) -> Result<Vec<PathBuf>, Error> {
     let mut written = Vec::new();
+    // The case and what each error is, from the first run that says.
+    let (scene, meta) = rows
+        .iter()
+        .map(|r| summary_meta(&dir.join(&r.run)))
+        .find(|m| m.0.is_some())
+        .unwrap_or_default();
+    let case = scene.unwrap_or_else(|| {
+        dir.file_name()
+            .map_or("sweep".into(), |n| n.to_string_lossy().into_owned())
+    });
     for (k, (column, unit)) in error_columns(rows).iter().enumerate() {
         let name = if k == 0 {
             "error_vs_runtime.png".to_string()
@@ -235,15 +264,28 @@ pub fn plots(rows: &[Row], dir: &Path) -> Result<Vec<PathBuf>, Error> {
                 point_labels: pts.into_iter().map(|p| p.2).collect(),
             });
         }
-        let title = format!(
-            "{}: error against wall time",
-            column.trim_start_matches("err_")
-        );
+        let key = column.trim_start_matches("err_");
+        let (what, against) = match meta.iter().find(|(k, _)| k == key) {
+            Some((_, m)) => (
+                format!(
+                    "{} error of the {}",
+                    if m.metric == "rms" { "rms" } else { "largest" },
+                    quantity_name(&m.quantity)
+                ),
+                format!(" vs {}", m.reference),
+            ),
+            None => (format!("error {key}"), String::new()),
+        };
+        let title = format!("{case}: {what}{against}, against wall time");
         plot::line_plot(
             &dir.join(&name),
             &title,
-            "wall time (s)",
-            &format!("{} ({shown_unit})", column.trim_start_matches("err_")),
+            "wall time of the run t_wall (s)",
+            &if shown_unit.is_empty() {
+                format!("{what} e")
+            } else {
+                format!("{what} e ({shown_unit})")
+            },
             &curves,
             true,
         )
@@ -255,7 +297,7 @@ pub fn plots(rows: &[Row], dir: &Path) -> Result<Vec<PathBuf>, Error> {
 
 /// `sweep.md`: the table of runs, and per variant and error the observed
 /// order and the Richardson estimate.
-pub fn report(rows: &[Row], scene: Option<&Scene>) -> String {
+pub fn report(rows: &[Row], scene: Option<&Scene>, workers: Workers) -> String {
     let mut s = String::new();
     let name = scene.map_or("sweep".to_string(), |sc| sc.name.clone());
     s += &format!("# Sweep of {name}\n\n");
@@ -263,9 +305,15 @@ pub fn report(rows: &[Row], scene: Option<&Scene>) -> String {
         s += &format!("Scene file: `{}`.\n\n", sc.file.display());
     }
     s += &format!(
-        "{} runs, one after another, each on {} threads; wall times include output.\n",
+        "{} runs, {} at a time, each on {} threads; wall times include output{}.\n",
         rows.len(),
-        rayon::current_num_threads()
+        workers.jobs,
+        workers.threads,
+        if workers.jobs > 1 {
+            " and compare only among runs that shared the machine alike"
+        } else {
+            ""
+        }
     );
     s += "Errors of runs that went unstable are left out (an error over part of a run does not compare).\n\n";
     let cols = error_columns(rows);

@@ -1,7 +1,7 @@
 //! The summary of a run (`summary.json`), built from the scene and the
 //! simulation's state when the run ends.
 
-use crate::output::summary::{Counts, ErrorEntry, Summary, TimeSplit};
+use crate::output::summary::{Counts, ErrorEntry, Provenance, Summary, TimeSplit};
 use crate::scene::Scene;
 use crate::simulation::Simulation;
 use std::time::Duration;
@@ -109,5 +109,59 @@ pub fn blank(scene: &Scene) -> Summary {
         resumed_from: None,
         outputs: Vec::new(),
         warnings: scene.warnings(),
+        provenance: provenance(scene),
+    }
+}
+
+/// The provenance of a run of `scene` on the current thread pool.
+fn provenance(scene: &Scene) -> Provenance {
+    let set: std::collections::BTreeMap<String, String> = scene
+        .params
+        .0
+        .iter()
+        .filter(|p| p.value != p.default)
+        .map(|p| (p.name.clone(), p.value.to_string()))
+        .collect();
+    let mut rerun = format!("splashdown run {}", scene.file.display());
+    for (name, value) in &set {
+        rerun += &format!(" --set {name}={value}");
+    }
+    Provenance {
+        version: env!("CARGO_PKG_VERSION").into(),
+        commit: env!("SPLASHDOWN_COMMIT").into(),
+        scene_fingerprint: format!("{:016x}", crate::run::fingerprint(scene)),
+        set,
+        threads: rayon::current_num_threads(),
+        cores: crate::workers::cores(),
+        instruction_set: instruction_set(),
+        rerun,
+    }
+}
+
+/// The vector instructions of the CPU (found at run time) and of the build.
+fn instruction_set() -> String {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let mut found = Vec::new();
+        macro_rules! detect {
+            ($($f:tt),*) => {$(
+                if std::arch::is_x86_feature_detected!($f) {
+                    found.push($f);
+                }
+            )*};
+        }
+        detect!("avx512f", "avx2", "fma", "sse4.2");
+        let built = if cfg!(target_feature = "avx512f") {
+            "avx512f"
+        } else if cfg!(target_feature = "avx2") {
+            "avx2"
+        } else {
+            "sse2"
+        };
+        format!("x86_64: {} (built for {built})", found.join(" "))
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        std::env::consts::ARCH.to_string()
     }
 }

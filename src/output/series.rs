@@ -19,7 +19,7 @@ impl SeriesWriter {
         let mut writer = csv::Writer::from_writer(file);
         writer
             .write_record(&columns)
-            .map_err(|e| Error::file(path, e))?;
+            .map_err(|e| Error::csv(path, e))?;
         let mut s = SeriesWriter {
             path: path.to_path_buf(),
             writer,
@@ -79,7 +79,7 @@ impl SeriesWriter {
         let record: Vec<String> = row.iter().map(|x| format!("{x:e}")).collect();
         self.writer
             .write_record(&record)
-            .map_err(|e| Error::file(&self.path, e))?;
+            .map_err(|e| Error::csv(&self.path, e))?;
         self.rows.push(row);
         self.flush()
     }
@@ -115,4 +115,52 @@ pub fn read(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), Error> {
         rows.push(r.iter().map(|x| x.parse().unwrap_or(f64::NAN)).collect());
     }
     Ok((columns, rows))
+}
+
+/// A known series column's name, symbol and SI unit
+/// (`penetration_depth`: "penetration depth", "d", "m").
+fn quantity(column: &str) -> Option<(&'static str, &'static str, &'static str)> {
+    Some(match column {
+        "t" => ("time", "t", "s"),
+        "dt" => ("time step", "dt", "s"),
+        "front" => ("surge front", "z", "m"),
+        "column_height" => ("column height", "h", "m"),
+        "penetration_depth" => ("penetration depth", "d", "m"),
+        "kinetic_energy" => ("kinetic energy", "K", "J/m"),
+        "potential_energy" => ("potential energy", "V", "J/m"),
+        "total_energy" => ("total energy", "E", "J/m"),
+        "energy_drift" => ("energy drift", "(E - E0)/E0", "-"),
+        "max_density_deviation" => ("density deviation", "max |rho/rho0 - 1|", "-"),
+        "body_fx" => ("force on the body", "F_x", "N/m"),
+        "body_fy" => ("force on the body", "F_y", "N/m"),
+        "body_y" => ("body height", "y", "m"),
+        "body_vy" => ("body velocity", "v_y", "m/s"),
+        _ => return None,
+    })
+}
+
+/// A series column as a person reads it on an axis: its name, symbol and
+/// unit (`penetration_depth` -> "penetration depth d (m)"); `unit`, when
+/// given, replaces the SI one. A column the table does not know (a
+/// pressure probe's own name, a second body's) keeps its name.
+pub fn axis_label(column: &str, unit: &str) -> String {
+    match quantity(column) {
+        Some((name, symbol, si)) => {
+            let unit = if unit.is_empty() { si } else { unit };
+            format!("{name} {symbol} ({unit})")
+        }
+        None if unit.is_empty() => column.to_string(),
+        None => format!("{column} ({unit})"),
+    }
+}
+
+/// A series column's name in words ("penetration depth"), or the column.
+pub fn quantity_name(column: &str) -> String {
+    quantity(column).map_or_else(|| column.to_string(), |q| q.0.to_string())
+}
+
+/// A spacing (m) in mm, without trailing zeros.
+pub fn mm(dx: f64) -> String {
+    let t = format!("{:.3}", dx * 1e3);
+    t.trim_end_matches('0').trim_end_matches('.').to_string()
 }

@@ -46,12 +46,38 @@ pub struct TimeSplit {
     pub output: f64,
 }
 
+/// What a reader needs to rerun a run: the program, the scene, the
+/// parameters and the machine.
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct Provenance {
+    /// The program's version (Cargo.toml) and the git commit it was built
+    /// from ("unknown" when built outside a git checkout).
+    pub version: String,
+    pub commit: String,
+    /// The scene's fingerprint: a hash of the scene as validated (16 hex
+    /// digits), the same for the same script and parameters wherever the
+    /// script lies; `--resume` checks it.
+    pub scene_fingerprint: String,
+    /// Every parameter whose value is not the script's default, as `--set`
+    /// gives it.
+    pub set: std::collections::BTreeMap<String, String>,
+    /// The worker threads of the run and the cores of the machine.
+    pub threads: usize,
+    pub cores: usize,
+    /// The CPU's vector instructions found at run time, and what the
+    /// binary was compiled for, e.g. "x86_64: avx512f avx2 fma (built for sse2)".
+    pub instruction_set: String,
+    /// The command that reruns it.
+    pub rerun: String,
+}
+
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct Summary {
     pub scene: String,
     /// The scene script the run came from (as given on the command line).
     pub scene_file: String,
-    /// "ok", "unstable" or "interrupted" (stopped by Ctrl-C; resumable).
+    /// "ok", "unstable", "interrupted" (stopped by Ctrl-C; resumable) or
+    /// "failed" (an output could not be written; `reason` says which).
     pub status: String,
     pub reason: Option<String>,
     pub steps: u64,
@@ -96,6 +122,7 @@ pub struct Summary {
     /// What `Scene::warnings` found (a sound speed too low, a Courant
     /// number above 1).
     pub warnings: Vec<String>,
+    pub provenance: Provenance,
 }
 
 impl Summary {

@@ -200,7 +200,12 @@ pub fn write(run_dir: &Path, index: usize, title: &str, ps: &Particles) -> Resul
     let tmp = folder.join(format!(".frame_{index:04}.vtu.partial"));
     let file = std::fs::File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
     let mut out = std::io::BufWriter::new(file);
-    frame(&mut out, title, ps).map_err(|e| Error::io(&tmp, e))?;
+    if let Err(e) = frame(&mut out, title, ps) {
+        // A broken frame is of no use: free its space (a full disk).
+        drop(out);
+        std::fs::remove_file(&tmp).ok();
+        return Err(Error::io(&tmp, e));
+    }
     drop(out);
     std::fs::rename(&tmp, &path).map_err(|e| Error::io(&path, e))?;
     Ok(path)
@@ -219,7 +224,10 @@ pub fn write_collection(run_dir: &Path, frames: &[(f64, String)]) -> Result<Path
     xml += "  </Collection>\n</VTKFile>\n";
     let path = run_dir.join(COLLECTION);
     let tmp = run_dir.join(format!(".{COLLECTION}.partial"));
-    std::fs::write(&tmp, xml).map_err(|e| Error::io(&tmp, e))?;
+    std::fs::write(&tmp, xml).map_err(|e| {
+        std::fs::remove_file(&tmp).ok();
+        Error::io(&tmp, e)
+    })?;
     std::fs::rename(&tmp, &path).map_err(|e| Error::io(&path, e))?;
     Ok(path)
 }

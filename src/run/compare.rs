@@ -3,7 +3,7 @@
 
 use crate::error::Error;
 use crate::output::plot;
-use crate::output::series::SeriesWriter;
+use crate::output::series::{axis_label, mm, quantity_name, SeriesWriter};
 use crate::output::summary::ErrorEntry;
 use crate::reference::Reference;
 use crate::scene::Scene;
@@ -121,14 +121,25 @@ pub fn comparison_plots(
         }
         lines.append(&mut curves);
         let (xl, yl) = if c.plot_reference_axes {
-            (c.t_column.clone(), c.value_column.clone())
+            (
+                c.t_label.clone().unwrap_or_else(|| c.t_column.clone()),
+                c.value_label
+                    .clone()
+                    .unwrap_or_else(|| c.value_column.clone()),
+            )
         } else {
-            ("t (s)".to_string(), format!("{q} ({})", c.unit))
+            (axis_label("t", "s"), axis_label(q, &c.unit))
         };
         let name = format!("compare_{q}.png");
+        // One run: the title names its model and dx; several: the legend does.
+        let case = if runs.len() == 1 {
+            case_title(scene)
+        } else {
+            scene.name.clone()
+        };
         plot::line_plot(
             &dir.join(&name),
-            &format!("{}: {q} against reference data", scene.name),
+            &format!("{case}: {} against reference data", quantity_name(q)),
             &xl,
             &yl,
             &lines,
@@ -151,7 +162,7 @@ pub(super) fn body_force_plot(
         .iter()
         .filter_map(|q| {
             series.column(q).map(|points| plot::Curve {
-                label: q.to_string(),
+                label: if *q == "body_fx" { "F_x" } else { "F_y" }.to_string(),
                 points,
                 style: plot::Style::Line,
                 point_labels: Vec::new(),
@@ -160,12 +171,25 @@ pub(super) fn body_force_plot(
         .collect();
     plot::line_plot(
         &dir.join(name),
-        &format!("{}: fluid force on the body (unfiltered)", scene.name),
-        "t (s)",
-        "force (N/m)",
+        &format!(
+            "{}: fluid force on the body (unfiltered)",
+            case_title(scene)
+        ),
+        &axis_label("t", "s"),
+        "force per metre of span F (N/m)",
         &curves,
         false,
     )
     .map_err(|e| Error::Output(e.to_string()))?;
     Ok(name.into())
+}
+
+/// A run's case as a plot title names it: the scene, its model and dx.
+fn case_title(scene: &Scene) -> String {
+    format!(
+        "{} ({}, dx = {} mm)",
+        scene.name,
+        scene.model.label(),
+        mm(scene.dx)
+    )
 }

@@ -8,6 +8,7 @@ mod writer;
 
 pub use compare::{comparison_errors, comparison_plots, Columns};
 pub use describe::describe;
+pub use restart::fingerprint;
 
 use crate::error::Error;
 use crate::output::run_summary::{self, Ending};
@@ -53,10 +54,30 @@ pub struct Outcome {
 /// as it goes. An unstable run keeps what it wrote and still writes its
 /// summary and plots; only an output failure is an `Err`. With
 /// `opts.resume`, continues from the newest checkpoint in `opts.out`.
+///
+/// A failure to write leaves what was written and, where it can still be
+/// written, a `summary.json` with status `failed` saying why.
 pub fn run(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
+    let dir = &opts.out;
+    std::fs::create_dir_all(dir).map_err(|e| Error::folder(dir, e))?;
+    run_in(scene, opts).inspect_err(|e| {
+        let summary = Summary {
+            status: "failed".into(),
+            reason: Some(e.to_string()),
+            ..run_summary::blank(scene)
+        };
+        // Best effort: on a full disk this may fail too, and then leaves
+        // no half-written summary.
+        let path = dir.join("summary.json");
+        if summary.write(&path).is_err() {
+            std::fs::remove_file(&path).ok();
+        }
+    })
+}
+
+fn run_in(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
     let wall = Instant::now();
     let dir = &opts.out;
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let every = opts.checkpoint_every.or(scene.run.checkpoint_every);
     let start = if opts.resume {
         resume(scene, dir, every)?

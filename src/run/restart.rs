@@ -16,8 +16,9 @@ use std::path::{Path, PathBuf};
 /// A hash of what makes a run's results: the scene as validated, without
 /// what only says where things are or when outputs are written (the
 /// script's name and path as spelt on the command line, its line numbers,
-/// the folders of the reference files, the frame and checkpoint intervals).
-pub(super) fn fingerprint(scene: &Scene) -> u64 {
+/// the folders of the reference files, the plots' axis labels, the frame and
+/// checkpoint intervals).
+pub fn fingerprint(scene: &Scene) -> u64 {
     let mut s = scene.clone();
     s.run.checkpoint_every = None;
     s.run.vtk_every = None;
@@ -26,6 +27,7 @@ pub(super) fn fingerprint(scene: &Scene) -> u64 {
     s.lines = Default::default();
     for c in &mut s.comparisons {
         c.file = c.file.file_name().map(PathBuf::from).unwrap_or_default();
+        (c.t_label, c.value_label) = (None, None);
     }
     // Every `line: N` of the pieces of the scene, as Debug spells them.
     let text = format!("{s:?}");

@@ -136,6 +136,10 @@ pub struct Comparison {
     /// (default: the file stem).
     pub exclude: Vec<f64>,
     pub name: Option<String>,
+    /// The axis labels of a plot on the file's own axes, with symbol and
+    /// meaning (default: the column names).
+    pub t_label: Option<String>,
+    pub value_label: Option<String>,
     /// Draw the dataset as a line (a computed curve) rather than markers.
     pub line_style: bool,
     pub line: Line,

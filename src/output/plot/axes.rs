@@ -181,6 +181,49 @@ pub(super) fn log_tick_label(&v: &f64) -> String {
     }
 }
 
+/// Ticks on a logarithmic axis over `span` (both ends positive), and the
+/// labels' formatter: the densest of 1..9, 1-2-5 or 1 per decade that
+/// gives at least three ticks and at most `max_ticks` (every k-th power of
+/// ten over too many decades); a span too narrow for any (under about a
+/// decade, e.g. errors of 26 to 31 mm) gets linear ticks, so every axis
+/// carries numbers whatever its span.
+pub(super) fn log_ticks(span: Span, max_ticks: usize) -> (Vec<f64>, Box<TickFormatter>) {
+    let max_ticks = max_ticks.max(3);
+    let (first, last) = (
+        span.lo.log10().floor() as i32,
+        span.hi.log10().ceil() as i32,
+    );
+    let inside = |v: &f64| *v >= span.lo * (1.0 - 1e-9) && *v <= span.hi * (1.0 + 1e-9);
+    let per_decade = |mantissas: &[f64]| -> Vec<f64> {
+        (first..=last)
+            .flat_map(|d| mantissas.iter().map(move |m| m * 10f64.powi(d)))
+            .filter(inside)
+            .collect()
+    };
+    let powers = per_decade(&[1.0]);
+    if powers.len() > max_ticks {
+        let stride = powers.len().div_ceil(max_ticks) as i32;
+        let kept = (first..=last)
+            .filter(|d| d.rem_euclid(stride) == 0)
+            .map(|d| 10f64.powi(d))
+            .filter(inside)
+            .collect();
+        return (kept, Box::new(log_tick_label));
+    }
+    let ones = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0];
+    for mantissas in [&ones[..], &[1.0, 2.0, 5.0], &[1.0]] {
+        let ticks = per_decade(mantissas);
+        if (3..=max_ticks).contains(&ticks.len()) {
+            return (ticks, Box::new(log_tick_label));
+        }
+    }
+    let ticks = tick_values(span, max_ticks)
+        .into_iter()
+        .filter(|v| *v > 0.0 && inside(v))
+        .collect();
+    (ticks, Box::new(linear_tick_formatter(span, max_ticks)))
+}
+
 /// Most ticks on a vertical axis `height` pixels tall: about one per 45 px.
 pub(super) fn vertical_ticks(height: u32) -> usize {
     (height / 45).clamp(3, 10) as usize
@@ -208,5 +251,50 @@ mod tests {
         assert_eq!(log_tick_label(&2e-5), "2e-5");
         let values = tick_values(Span { lo: 0.0, hi: 0.6 }, 8);
         assert_eq!(values.len(), 7);
+    }
+
+    /// The labels of the ticks `log_ticks` puts on a span.
+    fn log_labels(lo: f64, hi: f64, max: usize) -> Vec<String> {
+        let (ticks, label) = log_ticks(Span { lo, hi }, max);
+        for t in &ticks {
+            assert!(
+                *t >= lo * (1.0 - 1e-9) && *t <= hi * (1.0 + 1e-9),
+                "{t} outside {lo}..{hi}"
+            );
+        }
+        ticks.iter().map(label).collect()
+    }
+
+    #[test]
+    fn log_axes_get_numbered_ticks_whatever_their_span() {
+        // The headline chart: errors of 26-31 mm, wall times of 1.7-8.5 s.
+        assert_eq!(
+            log_labels(25.8, 31.3, 10),
+            ["26", "27", "28", "29", "30", "31"]
+        );
+        assert_eq!(
+            log_labels(1.6, 9.1, 10),
+            ["2", "3", "4", "5", "6", "7", "8", "9"]
+        );
+        // A few decades: 1-2-5; many: powers of ten, thinned to fit.
+        assert_eq!(
+            log_labels(0.8e-3, 0.3, 10),
+            ["0.001", "0.002", "0.005", "0.01", "0.02", "0.05", "0.1", "0.2"]
+        );
+        let wide = log_labels(1e-12, 1e6, 10);
+        assert!((3..=10).contains(&wide.len()), "{wide:?}");
+        assert_eq!(
+            (
+                wide.first().unwrap().as_str(),
+                wide.last().unwrap().as_str()
+            ),
+            ("1e-12", "1e6")
+        );
+        // A sliver of a decade still gets distinct labels.
+        let sliver = log_labels(1.2345, 1.2351, 10);
+        assert!(sliver.len() >= 3, "{sliver:?}");
+        let mut distinct = sliver.clone();
+        distinct.dedup();
+        assert_eq!(distinct, sliver);
     }
 }

@@ -1,10 +1,14 @@
 //! Line charts: several labelled curves against one x axis, linear or
 //! log-log.
 
-use super::axes::{check_drawable, linear_tick_formatter, log_tick_label, Span, TickFormatter};
+use super::axes::{
+    check_drawable, linear_tick_formatter, log_ticks, vertical_ticks, Span, TickFormatter,
+};
 use super::{draw_no_data, write_plot, Canvas, Curve, DrawResult, PlotError, Style, FONT};
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::error::Error;
 use std::path::Path;
 
 /// Size of a line plot in pixels.
@@ -29,10 +33,11 @@ pub(super) const CURVE_COLOURS: [RGBColor; 8] = [
 /// An x-y plot (PNG, 1024x720) of several curves with a legend, axis labels and a title.
 /// Axis ranges fit all finite points with a 5% margin; non-finite points are skipped;
 /// an empty or all-non-finite input still writes a valid PNG with the title (and "no data").
-/// `log_log`: both axes logarithmic (only positive points used).
+/// `log_log`: both axes logarithmic (only positive points used). Every axis
+/// carries numbered ticks, a log axis spanning less than a decade included.
 ///
 /// Skipped points are simply left out, so a line joins their neighbours. The legend
-/// sits in whichever corner of the chart holds the fewest points; curves with an
+/// sits in its own band below the chart, so it never covers data; curves with an
 /// empty label are not listed. `path` must end in `.png`.
 pub fn line_plot(
     path: &Path,
@@ -43,70 +48,54 @@ pub fn line_plot(
     log_log: bool,
 ) -> Result<(), PlotError> {
     write_plot(path, || {
-        let usable: Vec<Vec<(f64, f64)>> = curves
-            .iter()
-            .map(|c| usable_points(&c.points, log_log))
-            .collect();
         let root = BitMapBackend::new(path, LINE_PLOT_SIZE).into_drawing_area();
-        root.fill(&WHITE)?;
-
-        let all_points = || usable.iter().flatten();
-        let x_data = Span::covering(all_points().map(|p| p.0));
-        let y_data = Span::covering(all_points().map(|p| p.1));
         let text = AxisText {
             title,
             x_label,
             y_label,
         };
-        match (x_data, y_data) {
-            (Some(x), Some(y)) if log_log => {
-                let (x, y) = (log_axis_span(x), log_axis_span(y));
-                check_drawable(&[x, y])?;
-                let x_axis = (x.lo..x.hi).log_scale();
-                let y_axis = (y.lo..y.hi).log_scale();
-                let corner = quietest_corner(&usable, |(px, py)| {
-                    (log_fraction(x, px), log_fraction(y, py))
-                });
-                let ticks = (
-                    &log_tick_label as &TickFormatter,
-                    &log_tick_label as &TickFormatter,
-                );
-                draw_curves(
-                    &root,
-                    &text,
-                    curves,
-                    &usable,
-                    (x_axis, y_axis),
-                    corner,
-                    ticks,
-                )?;
-            }
-            (Some(x), Some(y)) => {
-                let x = x.unflattened_linear().with_margin(AXIS_MARGIN);
-                let y = y.unflattened_linear().with_margin(AXIS_MARGIN);
-                check_drawable(&[x, y])?;
-                let (x_ticks, y_ticks) = (
-                    linear_tick_formatter(x, LINE_PLOT_TICKS),
-                    linear_tick_formatter(y, LINE_PLOT_TICKS),
-                );
-                let corner =
-                    quietest_corner(&usable, |(px, py)| (x.fraction_of(px), y.fraction_of(py)));
-                let ticks = (&x_ticks as &TickFormatter, &y_ticks as &TickFormatter);
-                draw_curves(
-                    &root,
-                    &text,
-                    curves,
-                    &usable,
-                    (x.lo..x.hi, y.lo..y.hi),
-                    corner,
-                    ticks,
-                )?;
-            }
-            _ => draw_no_data(&root, title, 28.0, 60)?,
-        }
+        draw_line_plot(&root, &text, curves, log_log)?;
         root.present()?;
         Ok(())
     })
+}
+
+/// Draws a line plot on `root` (see [`line_plot`]).
+fn draw_line_plot(root: &Canvas, text: &AxisText, curves: &[Curve], log_log: bool) -> DrawResult {
+    let usable: Vec<Vec<(f64, f64)>> = curves
+        .iter()
+        .map(|c| usable_points(&c.points, log_log))
+        .collect();
+    root.fill(&WHITE)?;
+    let all_points = || usable.iter().flatten();
+    let x_data = Span::covering(all_points().map(|p| p.0));
+    let y_data = Span::covering(all_points().map(|p| p.1));
+    let (Some(x), Some(y)) = (x_data, y_data) else {
+        return draw_no_data(root, text.title, 28.0, 60);
+    };
+    let chart = legend_below(root, curves)?;
+    let y_max_ticks = vertical_ticks(chart.dim_in_pixel().1);
+    if log_log {
+        let (x, y) = (log_axis_span(x), log_axis_span(y));
+        check_drawable(&[x, y])?;
+        let (x_ticks, x_format) = log_ticks(x, LINE_PLOT_TICKS);
+        let (y_ticks, y_format) = log_ticks(y, y_max_ticks);
+        let axes = (
+            (x.lo..x.hi).log_scale().with_key_points(x_ticks),
+            (y.lo..y.hi).log_scale().with_key_points(y_ticks),
+        );
+        draw_curves(&chart, text, curves, &usable, axes, (&x_format, &y_format))
+    } else {
+        let x = x.unflattened_linear().with_margin(AXIS_MARGIN);
+        let y = y.unflattened_linear().with_margin(AXIS_MARGIN);
+        check_drawable(&[x, y])?;
+        // Plotters spaces linear ticks as `tick_step` does, at most
+        // LINE_PLOT_TICKS of them.
+        let x_format = linear_tick_formatter(x, LINE_PLOT_TICKS);
+        let y_format = linear_tick_formatter(y, LINE_PLOT_TICKS);
+        let axes = (x.lo..x.hi, y.lo..y.hi);
+        draw_curves(&chart, text, curves, &usable, axes, (&x_format, &y_format))
+    }
 }
 
 /// Title and axis labels of a chart.
@@ -142,52 +131,73 @@ pub(super) fn log_axis_span(data: Span) -> Span {
     }
 }
 
-/// Position of `v` within a log-axis span, clamped to `0..=1`.
-pub(super) fn log_fraction(span: Span, v: f64) -> f64 {
-    ((v / span.lo).log10() / (span.hi / span.lo).log10()).clamp(0.0, 1.0)
-}
+/// Height of one legend row (px) and the legend's font size.
+const LEGEND_ROW: u32 = 26;
+const LEGEND_FONT: f64 = 18.0;
+/// Width of a legend entry's line sample and the gaps around it (px).
+const LEGEND_SAMPLE: i32 = 28;
+const LEGEND_GAP: i32 = 10;
 
-/// The legend corner that covers the fewest data points. `to_unit` maps a data
-/// point to its position in the chart as fractions `(0..=1, 0..=1)` of the axes.
-pub(super) fn quietest_corner(
-    curves: &[Vec<(f64, f64)>],
-    to_unit: impl Fn((f64, f64)) -> (f64, f64),
-) -> SeriesLabelPosition {
-    // Roughly the fraction of the chart a legend of a few entries covers.
-    const LEGEND_W: f64 = 0.4;
-    const LEGEND_H: f64 = 0.3;
-    let mut counts = [0usize; 4]; // upper right, upper left, lower right, lower left
-    for &p in curves.iter().flatten() {
-        let (u, v) = to_unit(p);
-        let (left, right) = (u <= LEGEND_W, u >= 1.0 - LEGEND_W);
-        let (bottom, top) = (v <= LEGEND_H, v >= 1.0 - LEGEND_H);
-        counts[0] += usize::from(top && right);
-        counts[1] += usize::from(top && left);
-        counts[2] += usize::from(bottom && right);
-        counts[3] += usize::from(bottom && left);
+/// Draws the legend of the labelled curves in a band at the bottom of
+/// `root`, in as many columns as fit, and returns the area above it for
+/// the chart (all of `root` when no curve has a label).
+fn legend_below<'a>(root: &Canvas<'a>, curves: &[Curve]) -> Result<Canvas<'a>, Box<dyn Error>> {
+    let entries: Vec<(usize, &Curve)> = curves
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| !c.label.is_empty())
+        .collect();
+    if entries.is_empty() {
+        return Ok(root.clone());
     }
-    let corners = [
-        SeriesLabelPosition::UpperRight,
-        SeriesLabelPosition::UpperLeft,
-        SeriesLabelPosition::LowerRight,
-        SeriesLabelPosition::LowerLeft,
-    ];
-    // `min_by_key` keeps the first minimum, so ties favour the upper right.
-    let best = (0..4).min_by_key(|&i| counts[i]).unwrap_or(0);
-    corners[best].clone()
+    let font = (FONT, LEGEND_FONT).into_font().color(&BLACK);
+    let mut widest = 0;
+    for (_, c) in &entries {
+        widest = widest.max(root.estimate_text_size(&c.label, &font)?.0 as i32);
+    }
+    let (width, height) = root.dim_in_pixel();
+    let column = LEGEND_SAMPLE + 2 * LEGEND_GAP + widest + 2 * LEGEND_GAP;
+    let columns = ((width as i32 - 2 * LEGEND_GAP) / column).max(1) as usize;
+    let rows = entries.len().div_ceil(columns) as u32;
+    let band = rows * LEGEND_ROW + 2 * LEGEND_GAP as u32;
+    let (chart, legend) = root.split_vertically(height.saturating_sub(band));
+    for (k, (index, curve)) in entries.into_iter().enumerate() {
+        let colour = CURVE_COLOURS[index % CURVE_COLOURS.len()];
+        let x = LEGEND_GAP + (k % columns) as i32 * column;
+        let y = LEGEND_GAP + (k / columns) as i32 * LEGEND_ROW as i32 + LEGEND_ROW as i32 / 2;
+        let line = colour.stroke_width(2);
+        let (a, b) = ((x, y), (x + LEGEND_SAMPLE, y));
+        match curve.style {
+            Style::Line => legend.draw(&PathElement::new(vec![a, b], line))?,
+            Style::Dashed => {
+                let third = LEGEND_SAMPLE / 3;
+                legend.draw(&PathElement::new(vec![a, (x + third, y)], line))?;
+                legend.draw(&PathElement::new(vec![(x + 2 * third, y), b], line))?;
+            }
+            Style::Markers => {
+                legend.draw(&Circle::new((x + LEGEND_SAMPLE / 2, y), 4, colour.filled()))?
+            }
+            Style::LineMarkers => {
+                legend.draw(&PathElement::new(vec![a, b], line))?;
+                legend.draw(&Circle::new((x + LEGEND_SAMPLE / 2, y), 4, colour.filled()))?;
+            }
+        }
+        let style = font.clone().pos(Pos::new(HPos::Left, VPos::Center));
+        legend.draw_text(&curve.label, &style, (x + LEGEND_SAMPLE + LEGEND_GAP, y))?;
+    }
+    Ok(chart)
 }
 
-/// Draws the chart frame, grid, curves and legend of a line plot.
+/// Draws the chart frame, grid and curves of a line plot, each axis with
+/// its own ticks (bound to the axis) and their labels' formatter.
 ///
-/// Generic over the axis types so linear and logarithmic plots share one body;
-/// `tick_labels` formats the x and y tick values.
+/// Generic over the axis types so linear and logarithmic plots share one body.
 pub(super) fn draw_curves<X, Y>(
     root: &Canvas,
     text: &AxisText,
     curves: &[Curve],
     usable: &[Vec<(f64, f64)>],
     axes: (X, Y),
-    legend_corner: SeriesLabelPosition,
     tick_labels: (&TickFormatter, &TickFormatter),
 ) -> DrawResult
 where
@@ -197,7 +207,7 @@ where
     Y::CoordDescType: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     let mut chart = ChartBuilder::on(root)
-        .caption(text.title, (FONT, 28))
+        .caption(text.title, (FONT, 26))
         .margin(20)
         .x_label_area_size(55)
         .y_label_area_size(90)
@@ -217,11 +227,11 @@ where
         .light_line_style(RGBColor(240, 240, 240))
         .draw()?;
 
-    for (index, (curve, drawable)) in curves.iter().zip(usable).enumerate() {
+    for (index, drawable) in usable.iter().enumerate() {
         let colour = CURVE_COLOURS[index % CURVE_COLOURS.len()];
         let line = colour.stroke_width(2);
         let points = drawable.iter().copied();
-        let series = match curve.style {
+        match curves[index].style {
             Style::Line => chart.draw_series(LineSeries::new(points, line))?,
             Style::Dashed => chart.draw_series(DashedLineSeries::new(points, 10, 6, line))?,
             Style::Markers => {
@@ -231,29 +241,6 @@ where
                 chart.draw_series(points.clone().map(|p| Circle::new(p, 4, colour.filled())))?;
                 chart.draw_series(LineSeries::new(points, line))?
             }
-        };
-        if curve.label.is_empty() {
-            continue;
-        }
-        series.label(curve.label.as_str());
-        match curve.style {
-            Style::Line => series.legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2))
-            }),
-            Style::Dashed => series.legend(move |(x, y)| {
-                let style = colour.stroke_width(2);
-                EmptyElement::at((x, y))
-                    + PathElement::new(vec![(0, 0), (9, 0)], style)
-                    + PathElement::new(vec![(15, 0), (24, 0)], style)
-            }),
-            Style::Markers => {
-                series.legend(move |(x, y)| Circle::new((x + 12, y), 4, colour.filled()))
-            }
-            Style::LineMarkers => series.legend(move |(x, y)| {
-                EmptyElement::at((x, y))
-                    + PathElement::new(vec![(0, 0), (24, 0)], colour.stroke_width(2))
-                    + Circle::new((12, 0), 4, colour.filled())
-            }),
         };
     }
 
@@ -267,17 +254,6 @@ where
         chart.draw_series(drawable.iter().zip(&curve.point_labels).map(|(&p, text)| {
             EmptyElement::at(p) + Text::new(text.clone(), (6, -18), font.clone())
         }))?;
-    }
-
-    if curves.iter().any(|c| !c.label.is_empty()) {
-        chart
-            .configure_series_labels()
-            .position(legend_corner)
-            .margin(12)
-            .label_font((FONT, 18))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(120, 120, 120))
-            .draw()?;
     }
     Ok(())
 }

@@ -70,7 +70,7 @@ pub(super) fn compare(engine: &mut Engine, b: &Shared, name: &'static str) {
 }
 
 /// The keys `compare(#{...})` takes.
-const COMPARE_KEYS: [&str; 12] = [
+const COMPARE_KEYS: [&str; 14] = [
     "quantity",
     "file",
     "t_column",
@@ -83,6 +83,8 @@ const COMPARE_KEYS: [&str; 12] = [
     "exclude",
     "name",
     "style",
+    "t_label",
+    "value_label",
 ];
 
 fn comparison(ctx: &NativeCallContext, spec: &rhai::Map, dir: &Path) -> RhaiResult<Comparison> {
@@ -111,12 +113,16 @@ fn comparison(ctx: &NativeCallContext, spec: &rhai::Map, dir: &Path) -> RhaiResu
         }
     }
     let style = choice(ctx, "compare", spec, "style", &["markers", "line"])?;
+    let optional = |key: &str| -> RhaiResult<Option<String>> {
+        spec.get(key)
+            .map(|v| text(ctx, v, "compare", key))
+            .transpose()
+    };
     Ok(Comparison {
+        t_label: optional("t_label")?,
+        value_label: optional("value_label")?,
         exclude,
-        name: match spec.get("name") {
-            Some(v) => Some(text(ctx, v, "compare", "name")?),
-            None => None,
-        },
+        name: optional("name")?,
         line_style: style == "line",
         quantity: need("quantity")?,
         file: dir.join(need("file")?),
