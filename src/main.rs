@@ -4,6 +4,7 @@
 use clap::{Parser, Subcommand};
 use splashdown::error::{Error, InputError};
 use splashdown::harness::cases::JobOptions;
+use splashdown::harness::shard::{self, Manifest, Shard};
 use splashdown::run::{self, RunOptions};
 use splashdown::scene::{self, params::parse_overrides};
 use splashdown::workers::Workers;
@@ -20,6 +21,19 @@ use std::sync::atomic::{AtomicBool, Ordering};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+}
+
+/// `splashdown sweep merge DIR... --out DIR` (read before the main
+/// command line, which takes `sweep SCENE`).
+#[derive(Parser)]
+#[command(name = "splashdown sweep merge")]
+struct Merge {
+    /// The folders `sweep --shard I/N` wrote, one per shard.
+    #[arg(required = true)]
+    shards: Vec<PathBuf>,
+    /// The merged sweep's folder.
+    #[arg(long)]
+    out: PathBuf,
 }
 
 #[derive(Subcommand)]
@@ -102,6 +116,10 @@ enum Command {
         /// them; results but wall times do not depend on it.
         #[arg(long, value_name = "N", value_parser = threads_parser())]
         jobs: Option<usize>,
+        /// Run only the I-th of N disjoint parts of the plan (every N-th
+        /// run from the I-th); join the folders with `sweep merge`.
+        #[arg(long, value_name = "I/N", value_parser = Shard::parse)]
+        shard: Option<Shard>,
     },
     /// Parse and validate a scene, and print what would run.
     Check {
@@ -194,7 +212,28 @@ fn job_status(interrupted: bool, healthy: bool) -> ExitCode {
     }
 }
 
+fn merge(args: Merge) -> ExitCode {
+    match shard::merge(&args.shards, &args.out) {
+        Ok(rows) => {
+            eprintln!(
+                "sweep merge: {} runs of {} shards; sweep.csv, sweep.md and error_vs_runtime.png in {}",
+                rows.len(),
+                args.shards.len(),
+                args.out.display()
+            );
+            job_status(false, rows.iter().all(|r| r.healthy()))
+        }
+        Err(e) => fail(e),
+    }
+}
+
 fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().collect();
+    if args.get(1).is_some_and(|a| a == "sweep") && args.get(2).is_some_and(|a| a == "merge") {
+        let rest =
+            std::iter::once("splashdown sweep merge".to_string()).chain(args[3..].iter().cloned());
+        return merge(Merge::parse_from(rest));
+    }
     let cli = Cli::parse();
     match cli.command {
         Command::Check { scene, set } => match load(&scene, &set) {
@@ -287,6 +326,7 @@ fn main() -> ExitCode {
             out,
             threads,
             jobs,
+            shard,
         } => {
             let workers = match workers(jobs, threads) {
                 Ok(w) => w,
@@ -304,7 +344,23 @@ fn main() -> ExitCode {
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_else(|| "scene".into());
-            let out = out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{stem}_sweep")));
+            let out = out.unwrap_or_else(|| match shard {
+                Some(s) => {
+                    PathBuf::from("runs").join(format!("{stem}_sweep_{}of{}", s.index, s.count))
+                }
+                None => PathBuf::from("runs").join(format!("{stem}_sweep")),
+            });
+            let planned = match shard {
+                Some(s) => {
+                    if let Err(e) = Manifest::new(&planned, s).write(&out) {
+                        return fail(e);
+                    }
+                    let part = s.select(planned);
+                    eprintln!("sweep: shard {}/{}: {} runs", s.index, s.count, part.len());
+                    part
+                }
+                None => planned,
+            };
             eprintln!("sweep: {} runs into {}", planned.len(), out.display());
             on_ctrl_c();
             let opts = JobOptions {

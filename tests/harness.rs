@@ -669,3 +669,67 @@ fn a_full_disk_ends_with_status_4_and_a_summary_saying_why() {
         "{summary}"
     );
 }
+
+#[test]
+fn two_shards_merged_are_the_unsharded_sweep_and_a_missing_or_doubled_shard_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = write(tmp.path(), "still.rhai", STILL);
+    let sweep = |out: &Path, extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            scene.to_str().unwrap(),
+            "--vary",
+            "dx=0.04,0.03",
+            "--vary",
+            "c=20,30,40",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = splashdown(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+    };
+    let whole = tmp.path().join("whole");
+    sweep(&whole, &[]);
+    let shards = [tmp.path().join("s1"), tmp.path().join("s2")];
+    sweep(&shards[0], &["--shard", "1/2"]);
+    sweep(&shards[1], &["--shard", "2/2"]);
+    let (_, part) = read_csv(&shards[0].join("sweep.csv"));
+    assert_eq!(part.len(), 3, "6 runs in 2 shards");
+    let merged = tmp.path().join("merged");
+    let dirs = |d: &[&Path]| {
+        d.iter()
+            .map(|p| p.to_str().unwrap().to_string())
+            .collect::<Vec<_>>()
+    };
+    let mut args = vec!["sweep".to_string(), "merge".into()];
+    args.extend(dirs(&[&shards[1], &shards[0]]));
+    args.extend(["--out".into(), merged.to_str().unwrap().into()]);
+    let o = splashdown(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = without_wall_times(&whole.join("sweep.csv"));
+    assert_eq!(table.1.len(), 6);
+    assert_eq!(without_wall_times(&merged.join("sweep.csv")), table);
+    // Still water compares with no data, so it has no chart, only the report.
+    assert!(merged.join("sweep.md").is_file());
+    assert!(merged.join(&table.1[0][0]).join("summary.json").is_file());
+    // A shard missing, or one given twice: refused, named.
+    for (given, says) in [
+        (vec![&shards[0]], "shard 2/2 missing"),
+        (
+            vec![&shards[0], &shards[0], &shards[1]],
+            "shard 1/2 is given twice",
+        ),
+    ] {
+        let mut args = vec!["sweep".to_string(), "merge".into()];
+        args.extend(given.iter().map(|p| p.to_str().unwrap().to_string()));
+        args.extend([
+            "--out".into(),
+            tmp.path().join("bad").to_str().unwrap().into(),
+        ]);
+        let o = splashdown(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{}", stderr(&o));
+        assert!(!tmp.path().join("bad").exists());
+    }
+}

@@ -14,6 +14,7 @@ pub mod cases;
 pub mod convergence;
 pub mod overlay;
 pub mod plan;
+pub mod shard;
 pub mod stability;
 pub mod sweep;
 pub mod sweep_report;

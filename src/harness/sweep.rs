@@ -11,7 +11,7 @@
 
 use super::cases::{self, Case, JobOptions};
 use super::plan::Planned;
-use super::sweep_report::{plots, report, write_csv};
+use super::sweep_report::{plots, report, write_csv, About};
 use crate::error::Error;
 use crate::run::Outcome as RunOutcome;
 use std::path::Path;
@@ -144,7 +144,10 @@ pub fn sweep(planned: &[Planned], dir: &Path, opts: &JobOptions) -> Result<Outco
     cases::write_report(
         dir,
         "sweep.md",
-        report(&rows, planned.first().map(|p| &p.scene), opts.workers),
+        report(
+            &rows,
+            &About::new(planned.first().map(|p| &p.scene), opts.workers),
+        ),
     )?;
     let healthy = rows.iter().all(Row::healthy);
     Ok(Outcome {

@@ -93,7 +93,13 @@ pub fn read_csv(dir: &Path) -> Result<Vec<Row>, Error> {
         .iter()
         .map(String::from)
         .collect();
-    let fixed = |h: &str| ["run", "variant", "reason"].contains(&h) || RUN_COLUMNS.contains(&h);
+    // The varied parameters stand between `variant` and `model_label`
+    // (`dx` among them when it is varied).
+    let first_run_column = header
+        .iter()
+        .position(|h| h == "model_label")
+        .unwrap_or(header.len());
+    let is_value = |i: usize| i >= 2 && i < first_run_column;
     let mut rows = Vec::new();
     for rec in r.records() {
         let rec = rec.map_err(|e| Error::file(&path, e))?;
@@ -119,7 +125,7 @@ pub fn read_csv(dir: &Path) -> Result<Vec<Row>, Error> {
                     .map(|(_, u)| u.clone())
                     .unwrap_or_default();
                 errors.push((h.clone(), cell.parse().unwrap_or(f64::NAN), unit));
-            } else if !fixed(h) {
+            } else if is_value(i) {
                 values.push((h.clone(), cell.to_string()));
             }
         }
@@ -297,23 +303,38 @@ pub fn plots(rows: &[Row], dir: &Path) -> Result<Vec<PathBuf>, Error> {
 
 /// `sweep.md`: the table of runs, and per variant and error the observed
 /// order and the Richardson estimate.
-pub fn report(rows: &[Row], scene: Option<&Scene>, workers: Workers) -> String {
+/// The scene a sweep ran (name and script) and how its runs were spread,
+/// for `sweep.md`.
+pub struct About {
+    pub scene: String,
+    pub file: String,
+    /// "2 at a time, each on 1 thread", "in 2 shards", ...
+    pub how: String,
+}
+
+impl About {
+    pub fn new(scene: Option<&Scene>, workers: Workers) -> About {
+        About {
+            scene: scene.map_or("sweep".into(), |s| s.name.clone()),
+            file: scene.map_or(String::new(), |s| s.file.display().to_string()),
+            how: format!(
+                "{} at a time, each on {} threads",
+                workers.jobs, workers.threads
+            ),
+        }
+    }
+}
+
+pub fn report(rows: &[Row], about: &About) -> String {
     let mut s = String::new();
-    let name = scene.map_or("sweep".to_string(), |sc| sc.name.clone());
-    s += &format!("# Sweep of {name}\n\n");
-    if let Some(sc) = scene {
-        s += &format!("Scene file: `{}`.\n\n", sc.file.display());
+    s += &format!("# Sweep of {}\n\n", about.scene);
+    if !about.file.is_empty() {
+        s += &format!("Scene file: `{}`.\n\n", about.file);
     }
     s += &format!(
-        "{} runs, {} at a time, each on {} threads; wall times include output{}.\n",
+        "{} runs, {}; wall times include output, and compare only among runs that shared the machine alike.\n",
         rows.len(),
-        workers.jobs,
-        workers.threads,
-        if workers.jobs > 1 {
-            " and compare only among runs that shared the machine alike"
-        } else {
-            ""
-        }
+        about.how
     );
     s += "Errors of runs that went unstable are left out (an error over part of a run does not compare).\n\n";
     let cols = error_columns(rows);
