@@ -120,6 +120,17 @@ enum Command {
         /// run from the I-th); join the folders with `sweep merge`.
         #[arg(long, value_name = "I/N", value_parser = Shard::parse)]
         shard: Option<Shard>,
+        /// Go on with the sweep in DIR (same scene, --vary and --set): keep
+        /// the runs that ended there, resume an interrupted one from its
+        /// checkpoint, run the rest.
+        #[arg(long, value_name = "DIR")]
+        resume: Option<PathBuf>,
+    },
+    /// Write DIR/report.html: one self-contained page (every plot inlined)
+    /// for a run's, a sweep's or a stability folder.
+    Report {
+        /// A folder written by `run`, `sweep`, `sweep merge` or `stability`.
+        dir: PathBuf,
     },
     /// Parse and validate a scene, and print what would run.
     Check {
@@ -200,6 +211,31 @@ fn workers(jobs: Option<usize>, threads: Option<usize>) -> Result<Workers, ExitC
     }
 }
 
+/// The output folder of a job that may be resumed: the `--resume` folder,
+/// else `--out`; refused when both are given and differ.
+fn resumed_out(
+    scene: &Path,
+    out: Option<PathBuf>,
+    resume: &Option<PathBuf>,
+    job: &str,
+) -> Result<Option<PathBuf>, Error> {
+    match (out, resume) {
+        (Some(o), Some(r)) if o != *r => Err(InputError::new(
+            scene,
+            format!(
+                "--out {} and --resume {} name different folders",
+                o.display(),
+                r.display()
+            ),
+        )
+        .hint(format!(
+            "a resumed {job} goes on in the folder it resumes; drop --out"
+        ))
+        .into()),
+        (o, r) => Ok(r.clone().or(o)),
+    }
+}
+
 /// The exit status of a job: 130 when Ctrl-C stopped it, 3 when a run
 /// was not healthy (or a case not as expected), else 0.
 fn job_status(interrupted: bool, healthy: bool) -> ExitCode {
@@ -243,6 +279,13 @@ fn main() -> ExitCode {
             }
             Err(e) => fail(e.into()),
         },
+        Command::Report { dir } => match splashdown::output::report::write(&dir) {
+            Ok(path) => {
+                println!("{}", path.display());
+                ExitCode::SUCCESS
+            }
+            Err(e) => fail(e),
+        },
         Command::Plot { runs, out: None } if runs.len() == 1 => {
             match splashdown::harness::overlay::redraw(&runs[0]) {
                 Ok(drawn) => {
@@ -275,6 +318,7 @@ fn main() -> ExitCode {
                 progress: true,
                 workers,
                 stop: Some(&STOP),
+                resume: false,
             };
             match splashdown::harness::stability::stability(&planned, &out, &opts) {
                 Ok(done) => {
@@ -327,7 +371,12 @@ fn main() -> ExitCode {
             threads,
             jobs,
             shard,
+            resume,
         } => {
+            let out = match resumed_out(&scene, out, &resume, "sweep") {
+                Ok(o) => o,
+                Err(e) => return fail(e),
+            };
             let workers = match workers(jobs, threads) {
                 Ok(w) => w,
                 Err(code) => return code,
@@ -367,15 +416,23 @@ fn main() -> ExitCode {
                 progress: true,
                 workers,
                 stop: Some(&STOP),
+                resume: resume.is_some(),
             };
             match splashdown::harness::sweep::sweep(&planned, &out, &opts) {
                 Ok(outcome) => {
                     eprintln!(
                         "sweep: {} runs, {} unstable; sweep.csv, sweep.md and error_vs_runtime.png in {}",
                         outcome.rows.len(),
-                        outcome.rows.iter().filter(|r| !r.healthy()).count(),
+                        outcome.rows.iter().filter(|r| r.status == "unstable").count(),
                         out.display()
                     );
+                    if outcome.interrupted {
+                        eprintln!(
+                            "sweep: stopped by Ctrl-C; go on with: splashdown sweep {} ... --resume {} (the same --vary, --set, --shard)",
+                            scene.display(),
+                            out.display()
+                        );
+                    }
                     job_status(outcome.interrupted, outcome.healthy)
                 }
                 Err(e) => fail(e),
@@ -398,24 +455,9 @@ fn main() -> ExitCode {
                 Ok(s) => s,
                 Err(e) => return fail(e.into()),
             };
-            let out = match (out, &resume) {
-                (Some(o), Some(r)) if o != *r => {
-                    return fail(
-                        InputError::new(
-                            &scene,
-                            format!(
-                                "--out {} and --resume {} name different folders",
-                                o.display(),
-                                r.display()
-                            ),
-                        )
-                        .hint("a resumed run goes on in the folder it resumes; drop --out")
-                        .into(),
-                    )
-                }
-                (_, Some(r)) => r.clone(),
-                (Some(o), None) => o,
-                (None, None) => PathBuf::from("runs").join(&s.name),
+            let out = match resumed_out(&scene, out, &resume, "run") {
+                Ok(o) => o.unwrap_or_else(|| PathBuf::from("runs").join(&s.name)),
+                Err(e) => return fail(e),
             };
             for w in s.warnings() {
                 eprintln!("{}: warning: {w}", scene.display());

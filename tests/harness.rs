@@ -733,3 +733,194 @@ fn two_shards_merged_are_the_unsharded_sweep_and_a_missing_or_doubled_shard_is_r
         assert!(!tmp.path().join("bad").exists());
     }
 }
+
+#[test]
+fn a_sweep_stopped_by_ctrl_c_resumes_to_the_same_table() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = write(tmp.path(), "still.rhai", STILL);
+    // A quick run, then a slow one to stop midway.
+    let args = |out: &Path| {
+        vec![
+            "sweep".to_string(),
+            scene.to_str().unwrap().into(),
+            "--vary".into(),
+            "dx=0.04,0.01".into(),
+            "--set".into(),
+            "t_end=0.1".into(),
+            "--threads".into(),
+            "1".into(),
+            "--out".into(),
+            out.to_str().unwrap().into(),
+        ]
+    };
+    let whole = tmp.path().join("whole");
+    let o = splashdown(&args(&whole).iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", stderr(&o));
+
+    let out = tmp.path().join("stopped");
+    let child = Command::new(env!("CARGO_BIN_EXE_splashdown"))
+        .args(args(&out))
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let slow = out.join("dx0.01");
+    let start = std::time::Instant::now();
+    while !slow.join("series.csv").is_file() {
+        assert!(
+            start.elapsed().as_secs() < 60,
+            "the second run never started"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    let (header, rows) = read_csv(&out.join("sweep.csv"));
+    assert_eq!(rows.len(), 2, "{rows:?}");
+    assert_eq!(cell(&header, &rows[0], "status"), "ok");
+    assert_eq!(cell(&header, &rows[1], "status"), "interrupted");
+    assert!(!checkpoints(&slow).is_empty());
+
+    let mut again = args(&out);
+    let at = again.iter().position(|a| a == "--out").unwrap();
+    again[at] = "--resume".into();
+    let o = splashdown(&again.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("dx0.04: about") && err.contains("(finished before: kept)"),
+        "{err}"
+    );
+    assert!(err.contains("(resumed from its checkpoint)"), "{err}");
+    assert_eq!(
+        without_wall_times(&out.join("sweep.csv")),
+        without_wall_times(&whole.join("sweep.csv"))
+    );
+    // The resumed run's series is the uninterrupted one's, byte for byte.
+    assert_eq!(
+        std::fs::read(slow.join("series.csv")).unwrap(),
+        std::fs::read(whole.join("dx0.01").join("series.csv")).unwrap()
+    );
+}
+
+fn checkpoints(run: &Path) -> Vec<PathBuf> {
+    std::fs::read_dir(run.join("checkpoints"))
+        .map(|d| d.flatten().map(|e| e.path()).collect())
+        .unwrap_or_default()
+}
+
+/// Decodes standard base64 (the report's data URIs).
+fn unbase64(text: &str) -> Vec<u8> {
+    const ABC: &[u8] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let digits: Vec<u32> = text
+        .bytes()
+        .filter(|&b| b != b'=')
+        .map(|b| ABC.iter().position(|&a| a == b).expect("a base64 digit") as u32)
+        .collect();
+    let mut out = Vec::new();
+    for chunk in digits.chunks(4) {
+        let n = chunk
+            .iter()
+            .enumerate()
+            .fold(0, |n, (k, d)| n | d << (18 - 6 * k));
+        for k in 0..chunk.len() - 1 {
+            out.push((n >> (16 - 8 * k)) as u8);
+        }
+    }
+    out
+}
+
+/// A small sweep of the dam break (it has reference data, so charts) and
+/// its report; returns the report's path and its text.
+fn sweep_report(tmp: &Path) -> (PathBuf, String) {
+    let out = tmp.join("sweep");
+    let o = splashdown(&[
+        "sweep",
+        dam_break().to_str().unwrap(),
+        "--vary",
+        "dx=0.02,0.015",
+        "--set",
+        "t_end=0.05",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = splashdown(&["report", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let path = out.join("report.html");
+    let html = std::fs::read_to_string(&path).unwrap();
+    (path, html)
+}
+
+#[test]
+fn the_report_is_one_page_with_every_plot_inlined() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (path, html) = sweep_report(tmp.path());
+    let dir = path.parent().unwrap();
+    // Every PNG of the sweep and of its runs is in the page, and decodes.
+    let pngs = |d: &Path| {
+        std::fs::read_dir(d)
+            .unwrap()
+            .flatten()
+            .filter(|e| e.path().extension().is_some_and(|x| x == "png"))
+            .count()
+    };
+    let expected = pngs(dir) + pngs(&dir.join("dx0.02")) + pngs(&dir.join("dx0.015"));
+    let images: Vec<&str> = html.split("<img ").skip(1).collect();
+    assert_eq!(images.len(), expected);
+    assert!(expected >= 5, "{expected} plots");
+    for img in images {
+        let data = img
+            .split("src=\"data:image/png;base64,")
+            .nth(1)
+            .expect("an inlined PNG")
+            .split('"')
+            .next()
+            .unwrap();
+        assert!(unbase64(data).starts_with(b"\x89PNG\r\n\x1a\n"));
+    }
+    // Nothing to fetch: no link out of the page.
+    for outside in ["http://", "https://", "file://", "src=\"/", "href="] {
+        assert!(!html.contains(outside), "the report refers to {outside}");
+    }
+    for part in [
+        "Convergence with dx",
+        "instruction set",
+        "scene fingerprint",
+        "Parameters",
+    ] {
+        assert!(html.contains(part), "no {part} in the report");
+    }
+}
+
+/// Opt-in (`cargo test --release --test harness -- --ignored`, with
+/// `chromium` on PATH; `.ci/run` installs it when SPLASHDOWN_BROWSER_TESTS=1):
+/// the report loaded in headless Chromium shows every image.
+#[test]
+#[ignore = "needs chromium; run with --ignored"]
+fn the_report_opens_in_a_browser_with_every_image_loaded() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (path, html) = sweep_report(tmp.path());
+    let images = html.matches("<img ").count();
+    let o = Command::new("chromium")
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--dump-dom",
+            &format!("file://{}", path.display()),
+        ])
+        .output()
+        .expect("chromium on PATH");
+    let dom = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        dom.contains(&format!("data-images=\"{images}/{images}\"")),
+        "{}",
+        &dom[..dom.len().min(500)]
+    );
+}

@@ -8,7 +8,7 @@
 //! beside it, so `--jobs N` changes only the wall times.
 
 use crate::error::Error;
-use crate::run::{self, Outcome, RunOptions};
+use crate::run::{self, Outcome, Previous, RunOptions};
 use crate::scene::Scene;
 use crate::workers::Workers;
 use std::path::Path;
@@ -46,6 +46,10 @@ pub struct JobOptions {
     /// When this becomes true (Ctrl-C), the runs in progress stop after
     /// their step with a checkpoint, and no other starts.
     pub stop: Option<&'static AtomicBool>,
+    /// Go on with an earlier session's job in the same folder: a run that
+    /// ended there is kept, an interrupted one resumed from its checkpoint
+    /// (checked by the scene's fingerprint and parameters).
+    pub resume: bool,
 }
 
 impl Default for JobOptions {
@@ -57,6 +61,7 @@ impl Default for JobOptions {
                 threads: crate::workers::cores(),
             },
             stop: None,
+            resume: false,
         }
     }
 }
@@ -106,19 +111,36 @@ pub fn run_all<C: Case>(
             let Some(c) = cases.get(i) else {
                 return;
             };
-            if opts.progress {
-                eprintln!("[{}/{n}] {}{} ...", i + 1, c.name(), c.announce());
-            }
+            let out = dir.join(c.name());
+            let previous = if opts.resume {
+                run::previous(c.scene(), &out)
+            } else {
+                Previous::Nothing
+            };
             let run_opts = RunOptions {
-                out: dir.join(c.name()),
+                resume: matches!(previous, Previous::Interrupted),
+                out,
                 progress: false,
                 stop: opts.stop,
                 ..RunOptions::default()
             };
-            let go = || run::run(c.scene(), &run_opts);
-            let outcome = match &pool {
-                Ok(pool) => pool.install(go),
-                Err(_) => go(),
+            if opts.progress {
+                let how = match previous {
+                    Previous::Finished(_) => " (finished before: kept)",
+                    Previous::Interrupted => " (resumed from its checkpoint)",
+                    Previous::Nothing => " ...",
+                };
+                eprintln!("[{}/{n}] {}{}{how}", i + 1, c.name(), c.announce());
+            }
+            let outcome = match previous {
+                Previous::Finished(outcome) => Ok(*outcome),
+                _ => {
+                    let go = || run::run(c.scene(), &run_opts);
+                    match &pool {
+                        Ok(pool) => pool.install(go),
+                        Err(_) => go(),
+                    }
+                }
             };
             let Ok(mut s) = shared.lock() else {
                 return;

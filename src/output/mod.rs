@@ -1,6 +1,7 @@
 //! What a run writes: the series, the summary, plots and snapshots.
 
 pub mod plot;
+pub mod report;
 pub mod run_summary;
 pub mod series;
 pub mod snapshot;

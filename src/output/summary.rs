@@ -2,10 +2,10 @@
 //! it is from the reference data (docs/interface.md).
 
 use crate::error::Error;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct Counts {
     pub fluid: usize,
     pub wall: usize,
@@ -13,7 +13,7 @@ pub struct Counts {
 }
 
 /// One error of the run against one reference dataset.
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct ErrorEntry {
     /// The reference file's stem.
     pub reference: String,
@@ -28,7 +28,7 @@ pub struct ErrorEntry {
 }
 
 /// Wall seconds per part of the step.
-#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct TimeSplit {
     /// Grid builds, particle reordering and neighbour lists.
     pub neighbours: f64,
@@ -48,7 +48,7 @@ pub struct TimeSplit {
 
 /// What a reader needs to rerun a run: the program, the scene, the
 /// parameters and the machine.
-#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct Provenance {
     /// The program's version (Cargo.toml) and the git commit it was built
     /// from ("unknown" when built outside a git checkout).
@@ -71,7 +71,7 @@ pub struct Provenance {
     pub rerun: String,
 }
 
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Summary {
     pub scene: String,
     /// The scene script the run came from (as given on the command line).

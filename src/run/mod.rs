@@ -8,7 +8,7 @@ mod writer;
 
 pub use compare::{comparison_errors, comparison_plots, Columns};
 pub use describe::describe;
-pub use restart::fingerprint;
+pub use restart::{fingerprint, previous, Previous};
 
 use crate::error::Error;
 use crate::output::run_summary::{self, Ending};

@@ -165,3 +165,47 @@ pub(super) fn resume<'a>(
         problems.join("; ")
     )))
 }
+
+/// What an earlier session left of a run in its folder, for a job resumed
+/// with `--resume`.
+pub enum Previous {
+    /// The run ended (ok or unstable): its outcome, read back.
+    Finished(Box<Outcome>),
+    /// The run was stopped with a checkpoint: resume it.
+    Interrupted,
+    /// Nothing of this scene: run it afresh.
+    Nothing,
+}
+
+/// What `dir` holds of a run of `scene`: its `summary.json` counts only
+/// when its provenance has the scene's fingerprint and the same parameter
+/// values (not the folder's name).
+pub fn previous(scene: &Scene, dir: &Path) -> Previous {
+    let Ok(text) = std::fs::read_to_string(dir.join("summary.json")) else {
+        return Previous::Nothing;
+    };
+    let Ok(summary) = serde_json::from_str::<Summary>(&text) else {
+        return Previous::Nothing;
+    };
+    let expected = run_summary::blank(scene).provenance;
+    let p = &summary.provenance;
+    if p.scene_fingerprint != expected.scene_fingerprint || p.set != expected.set {
+        return Previous::Nothing;
+    }
+    match summary.status.as_str() {
+        "ok" | "unstable" => match crate::output::series::read(&dir.join("series.csv")) {
+            Ok((columns, rows)) => Previous::Finished(Box::new(Outcome {
+                healthy: summary.status == "ok",
+                summary,
+                interrupted: false,
+                columns,
+                rows,
+            })),
+            Err(_) => Previous::Nothing,
+        },
+        "interrupted" if !checkpoint::list(&checkpoint::folder(dir)).is_empty() => {
+            Previous::Interrupted
+        }
+        _ => Previous::Nothing,
+    }
+}
