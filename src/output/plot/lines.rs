@@ -188,6 +188,19 @@ fn legend_below<'a>(root: &Canvas<'a>, curves: &[Curve]) -> Result<Canvas<'a>, B
     Ok(chart)
 }
 
+/// The largest title size from 26 down to 12 px at which `title` fits the
+/// width of `root` (a long title is shrunk, never cut).
+fn title_size(root: &Canvas, title: &str) -> Result<f64, Box<dyn Error>> {
+    let width = root.dim_in_pixel().0.saturating_sub(40);
+    for size in (12..=26).rev().step_by(2) {
+        let font = (FONT, f64::from(size)).into_font().color(&BLACK);
+        if root.estimate_text_size(title, &font)?.0 <= width {
+            return Ok(f64::from(size));
+        }
+    }
+    Ok(12.0)
+}
+
 /// Draws the chart frame, grid and curves of a line plot, each axis with
 /// its own ticks (bound to the axis) and their labels' formatter.
 ///
@@ -207,7 +220,7 @@ where
     Y::CoordDescType: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     let mut chart = ChartBuilder::on(root)
-        .caption(text.title, (FONT, 26))
+        .caption(text.title, (FONT, title_size(root, text.title)?))
         .margin(20)
         .x_label_area_size(55)
         .y_label_area_size(90)
