@@ -304,6 +304,24 @@ fn stability_gives_each_case_its_verdict_and_fails_on_a_wrong_one() {
     let o = splashdown(&["plot", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(is_png(&out.join("energy_drift.png")));
+
+    // Three cases two at a time: the same verdicts, all but wall times.
+    let parallel = tmp.path().join("stab2");
+    let o = splashdown(&[
+        "stability",
+        calm.to_str().unwrap(),
+        soft.to_str().unwrap(),
+        wrong.to_str().unwrap(),
+        "--jobs",
+        "2",
+        "--out",
+        parallel.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert_eq!(
+        without_wall_times(&parallel.join("stability.csv")),
+        without_wall_times(&out.join("stability.csv"))
+    );
 }
 
 #[test]
