@@ -158,9 +158,26 @@ fn legend_below<'a>(root: &Canvas<'a>, curves: &[Curve]) -> Result<Canvas<'a>, B
     let (width, height) = root.dim_in_pixel();
     let column = LEGEND_SAMPLE + 2 * LEGEND_GAP + widest + 2 * LEGEND_GAP;
     let columns = ((width as i32 - 2 * LEGEND_GAP) / column).max(1) as usize;
-    let rows = entries.len().div_ceil(columns) as u32;
+    // The legend takes at most half the picture; entries beyond are
+    // counted in a last one.
+    let max_rows = ((height / 2) / LEGEND_ROW).max(1) as usize;
+    let mut entries = entries;
+    let mut more = 0;
+    if entries.len() > max_rows * columns {
+        let kept = max_rows * columns - 1;
+        more = entries.len() - kept;
+        entries.truncate(kept);
+    }
+    let rows = (entries.len() + usize::from(more > 0)).div_ceil(columns) as u32;
     let band = rows * LEGEND_ROW + 2 * LEGEND_GAP as u32;
     let (chart, legend) = root.split_vertically(height.saturating_sub(band));
+    if more > 0 {
+        let k = entries.len();
+        let x = LEGEND_GAP + (k % columns) as i32 * column;
+        let y = LEGEND_GAP + (k / columns) as i32 * LEGEND_ROW as i32 + LEGEND_ROW as i32 / 2;
+        let style = font.clone().pos(Pos::new(HPos::Left, VPos::Center));
+        legend.draw_text(&format!("and {more} more curves"), &style, (x, y))?;
+    }
     for (k, (index, curve)) in entries.into_iter().enumerate() {
         let colour = CURVE_COLOURS[index % CURVE_COLOURS.len()];
         let x = LEGEND_GAP + (k % columns) as i32 * column;
@@ -352,6 +369,19 @@ mod tests {
             style: Style::Line,
             point_labels: Vec::new(),
         }];
+        // More curves than the legend has room for: still a chart.
+        let many: Vec<Curve> = (0..200)
+            .map(|i| Curve {
+                label: format!("a rather long label for curve number {i}"),
+                points: vec![(0.0, f64::from(i)), (1.0, f64::from(i) + 1.0)],
+                style: Style::Line,
+                point_labels: Vec::new(),
+            })
+            .collect();
+        let many_path = dir.join("many.png");
+        line_plot(&many_path, "Many", "x", "y", &many, false).unwrap();
+        assert_png(&many_path);
+
         let constant_path = dir.join("constant.png");
         line_plot(&constant_path, "Constant", "x", "p", &constant, false).unwrap();
         assert_png(&constant_path);
