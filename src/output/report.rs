@@ -65,7 +65,7 @@ pub fn write(dir: &Path) -> Result<PathBuf, Error> {
 }
 
 const STYLE: &str = "body { font-family: sans-serif; max-width: 1100px; margin: 2em auto; }\n\
-table { border-collapse: collapse; margin: 1em 0; }\n\
+table { border-collapse: collapse; margin: 1em 0; display: block; overflow-x: auto; }\n\
 td, th { border: 1px solid #ccc; padding: 2px 6px; text-align: left; }\n\
 img { max-width: 100%; display: block; margin: 1em 0; }\n\
 code { background: #f4f4f4; }\n";
