@@ -3,8 +3,11 @@
 
 use clap::{Parser, Subcommand};
 use splashdown::error::{Error, InputError};
+use splashdown::harness::cases::JobOptions;
+use splashdown::harness::shard::{self, Manifest, Shard};
 use splashdown::run::{self, RunOptions};
 use splashdown::scene::{self, params::parse_overrides};
+use splashdown::workers::Workers;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -20,6 +23,19 @@ struct Cli {
     command: Command,
 }
 
+/// `splashdown sweep merge DIR... --out DIR` (read before the main
+/// command line, which takes `sweep SCENE`).
+#[derive(Parser)]
+#[command(name = "splashdown sweep merge")]
+struct Merge {
+    /// The folders `sweep --shard I/N` wrote, one per shard.
+    #[arg(required = true)]
+    shards: Vec<PathBuf>,
+    /// The merged sweep's folder.
+    #[arg(long)]
+    out: PathBuf,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Run a scene and write its series, summary, plots and snapshots.
@@ -32,7 +48,8 @@ enum Command {
         /// Override a parameter the script declares with param(NAME, DEFAULT).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
-        /// Worker threads (default: all cores). Results do not depend on it.
+        /// Worker threads (default: all cores). Results do not depend on
+        /// it. Above the cores is warned about, above 4 per core refused.
         #[arg(long, value_parser = threads_parser())]
         threads: Option<usize>,
         /// No progress bar and no closing report.
@@ -67,9 +84,14 @@ enum Command {
         /// Output folder (default: runs/stability/).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Worker threads of each run (default: all cores).
+        /// Worker threads of each run (default: the cores shared among
+        /// the --jobs).
         #[arg(long, value_parser = threads_parser())]
         threads: Option<usize>,
+        /// Run up to N cases at once (default 1), the cores shared among
+        /// them; the verdicts do not depend on it.
+        #[arg(long, value_name = "N", value_parser = threads_parser())]
+        jobs: Option<usize>,
     },
     /// Run a scene once per variant and resolution and report error against
     /// wall time (sweep.csv, error_vs_runtime.png, sweep.md).
@@ -86,9 +108,29 @@ enum Command {
         /// Output folder (default: runs/<scene file stem>_sweep/).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Worker threads of each run (default: all cores).
+        /// Worker threads of each run (default: the cores shared among
+        /// the --jobs).
         #[arg(long, value_parser = threads_parser())]
         threads: Option<usize>,
+        /// Run up to N runs at once (default 1), the cores shared among
+        /// them; results but wall times do not depend on it.
+        #[arg(long, value_name = "N", value_parser = threads_parser())]
+        jobs: Option<usize>,
+        /// Run only the I-th of N disjoint parts of the plan (every N-th
+        /// run from the I-th); join the folders with `sweep merge`.
+        #[arg(long, value_name = "I/N", value_parser = Shard::parse)]
+        shard: Option<Shard>,
+        /// Go on with the sweep in DIR (same scene, --vary and --set): keep
+        /// the runs that ended there, resume an interrupted one from its
+        /// checkpoint, run the rest.
+        #[arg(long, value_name = "DIR")]
+        resume: Option<PathBuf>,
+    },
+    /// Write DIR/report.html: one self-contained page (every plot inlined)
+    /// for a run's, a sweep's or a stability folder.
+    Report {
+        /// A folder written by `run`, `sweep`, `sweep merge` or `stability`.
+        dir: PathBuf,
     },
     /// Parse and validate a scene, and print what would run.
     Check {
@@ -115,6 +157,9 @@ fn positive_seconds(s: &str) -> Result<f64, String> {
 
 const EXIT_INPUT: u8 = 2;
 const EXIT_UNSTABLE: u8 = 3;
+/// An output could not be written: a folder that cannot be made, a full
+/// disk, no permission.
+const EXIT_OUTPUT: u8 = 4;
 /// Stopped by Ctrl-C (128 + SIGINT, as shells report it).
 const EXIT_INTERRUPTED: u8 = 130;
 
@@ -144,11 +189,87 @@ fn fail(e: Error) -> ExitCode {
     eprintln!("{e}");
     match e {
         Error::Input(_) => ExitCode::from(EXIT_INPUT),
-        _ => ExitCode::FAILURE,
+        Error::Io { .. } => ExitCode::from(EXIT_OUTPUT),
+        Error::Output(_) => ExitCode::FAILURE,
+    }
+}
+
+/// The runs at once and threads each of `--jobs` and `--threads`, warned
+/// about when they oversubscribe the cores; refused (exit 2) far above.
+fn workers(jobs: Option<usize>, threads: Option<usize>) -> Result<Workers, ExitCode> {
+    match Workers::plan(jobs, threads, splashdown::workers::cores()) {
+        Ok((w, warning)) => {
+            if let Some(warning) = warning {
+                eprintln!("warning: {warning}");
+            }
+            Ok(w)
+        }
+        Err((message, hint)) => {
+            eprintln!("error: {message}\n  hint: {hint}");
+            Err(ExitCode::from(EXIT_INPUT))
+        }
+    }
+}
+
+/// The output folder of a job that may be resumed: the `--resume` folder,
+/// else `--out`; refused when both are given and differ.
+fn resumed_out(
+    scene: &Path,
+    out: Option<PathBuf>,
+    resume: &Option<PathBuf>,
+    job: &str,
+) -> Result<Option<PathBuf>, Error> {
+    match (out, resume) {
+        (Some(o), Some(r)) if o != *r => Err(InputError::new(
+            scene,
+            format!(
+                "--out {} and --resume {} name different folders",
+                o.display(),
+                r.display()
+            ),
+        )
+        .hint(format!(
+            "a resumed {job} goes on in the folder it resumes; drop --out"
+        ))
+        .into()),
+        (o, r) => Ok(r.clone().or(o)),
+    }
+}
+
+/// The exit status of a job: 130 when Ctrl-C stopped it, 3 when a run
+/// was not healthy (or a case not as expected), else 0.
+fn job_status(interrupted: bool, healthy: bool) -> ExitCode {
+    if interrupted {
+        ExitCode::from(EXIT_INTERRUPTED)
+    } else if healthy {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(EXIT_UNSTABLE)
+    }
+}
+
+fn merge(args: Merge) -> ExitCode {
+    match shard::merge(&args.shards, &args.out) {
+        Ok(rows) => {
+            eprintln!(
+                "sweep merge: {} runs of {} shards; sweep.csv, sweep.md and error_vs_runtime.png in {}",
+                rows.len(),
+                args.shards.len(),
+                args.out.display()
+            );
+            job_status(false, rows.iter().all(|r| r.healthy()))
+        }
+        Err(e) => fail(e),
     }
 }
 
 fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().collect();
+    if args.get(1).is_some_and(|a| a == "sweep") && args.get(2).is_some_and(|a| a == "merge") {
+        let rest =
+            std::iter::once("splashdown sweep merge".to_string()).chain(args[3..].iter().cloned());
+        return merge(Merge::parse_from(rest));
+    }
     let cli = Cli::parse();
     match cli.command {
         Command::Check { scene, set } => match load(&scene, &set) {
@@ -157,6 +278,13 @@ fn main() -> ExitCode {
                 ExitCode::SUCCESS
             }
             Err(e) => fail(e.into()),
+        },
+        Command::Report { dir } => match splashdown::output::report::write(&dir) {
+            Ok(path) => {
+                println!("{}", path.display());
+                ExitCode::SUCCESS
+            }
+            Err(e) => fail(e),
         },
         Command::Plot { runs, out: None } if runs.len() == 1 => {
             match splashdown::harness::overlay::redraw(&runs[0]) {
@@ -173,17 +301,28 @@ fn main() -> ExitCode {
             scenes,
             out,
             threads,
+            jobs,
         } => {
+            let workers = match workers(jobs, threads) {
+                Ok(w) => w,
+                Err(code) => return code,
+            };
             let planned = match splashdown::harness::stability::plan(&scenes) {
                 Ok(p) => p,
                 Err(e) => return fail(e),
             };
             let out = out.unwrap_or_else(|| PathBuf::from("runs/stability"));
             eprintln!("stability: {} cases into {}", planned.len(), out.display());
-            match splashdown::with_threads(threads, || {
-                splashdown::harness::stability::stability(&planned, &out, true)
-            }) {
-                Ok(verdicts) => {
+            on_ctrl_c();
+            let opts = JobOptions {
+                progress: true,
+                workers,
+                stop: Some(&STOP),
+                resume: false,
+            };
+            match splashdown::harness::stability::stability(&planned, &out, &opts) {
+                Ok(done) => {
+                    let verdicts = done.rows;
                     let bad: Vec<&str> = verdicts
                         .iter()
                         .filter(|v| !v.as_expected)
@@ -200,11 +339,7 @@ fn main() -> ExitCode {
                         },
                         out.display()
                     );
-                    if bad.is_empty() {
-                        ExitCode::SUCCESS
-                    } else {
-                        ExitCode::from(EXIT_UNSTABLE)
-                    }
+                    job_status(done.interrupted, bad.is_empty())
                 }
                 Err(e) => fail(e),
             }
@@ -234,7 +369,18 @@ fn main() -> ExitCode {
             set,
             out,
             threads,
+            jobs,
+            shard,
+            resume,
         } => {
+            let out = match resumed_out(&scene, out, &resume, "sweep") {
+                Ok(o) => o,
+                Err(e) => return fail(e),
+            };
+            let workers = match workers(jobs, threads) {
+                Ok(w) => w,
+                Err(code) => return code,
+            };
             let planned = parse_overrides(&set)
                 .and_then(|base| Ok((base, splashdown::harness::plan::parse_vary(&vary)?)))
                 .map_err(|msg| Error::from(InputError::new(&scene, msg)))
@@ -247,23 +393,47 @@ fn main() -> ExitCode {
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_else(|| "scene".into());
-            let out = out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{stem}_sweep")));
+            let out = out.unwrap_or_else(|| match shard {
+                Some(s) => {
+                    PathBuf::from("runs").join(format!("{stem}_sweep_{}of{}", s.index, s.count))
+                }
+                None => PathBuf::from("runs").join(format!("{stem}_sweep")),
+            });
+            let planned = match shard {
+                Some(s) => {
+                    if let Err(e) = Manifest::new(&planned, s).write(&out) {
+                        return fail(e);
+                    }
+                    let part = s.select(planned);
+                    eprintln!("sweep: shard {}/{}: {} runs", s.index, s.count, part.len());
+                    part
+                }
+                None => planned,
+            };
             eprintln!("sweep: {} runs into {}", planned.len(), out.display());
-            match splashdown::with_threads(threads, || {
-                splashdown::harness::sweep::sweep(&planned, &out, true)
-            }) {
+            on_ctrl_c();
+            let opts = JobOptions {
+                progress: true,
+                workers,
+                stop: Some(&STOP),
+                resume: resume.is_some(),
+            };
+            match splashdown::harness::sweep::sweep(&planned, &out, &opts) {
                 Ok(outcome) => {
                     eprintln!(
                         "sweep: {} runs, {} unstable; sweep.csv, sweep.md and error_vs_runtime.png in {}",
                         outcome.rows.len(),
-                        outcome.rows.iter().filter(|r| !r.healthy()).count(),
+                        outcome.rows.iter().filter(|r| r.status == "unstable").count(),
                         out.display()
                     );
-                    if outcome.healthy {
-                        ExitCode::SUCCESS
-                    } else {
-                        ExitCode::from(EXIT_UNSTABLE)
+                    if outcome.interrupted {
+                        eprintln!(
+                            "sweep: stopped by Ctrl-C; go on with: splashdown sweep {} ... --resume {} (the same --vary, --set, --shard)",
+                            scene.display(),
+                            out.display()
+                        );
                     }
+                    job_status(outcome.interrupted, outcome.healthy)
                 }
                 Err(e) => fail(e),
             }
@@ -277,28 +447,17 @@ fn main() -> ExitCode {
             checkpoint_every,
             resume,
         } => {
+            let workers = match workers(None, threads) {
+                Ok(w) => w,
+                Err(code) => return code,
+            };
             let s = match load(&scene, &set) {
                 Ok(s) => s,
                 Err(e) => return fail(e.into()),
             };
-            let out = match (out, &resume) {
-                (Some(o), Some(r)) if o != *r => {
-                    return fail(
-                        InputError::new(
-                            &scene,
-                            format!(
-                                "--out {} and --resume {} name different folders",
-                                o.display(),
-                                r.display()
-                            ),
-                        )
-                        .hint("a resumed run goes on in the folder it resumes; drop --out")
-                        .into(),
-                    )
-                }
-                (_, Some(r)) => r.clone(),
-                (Some(o), None) => o,
-                (None, None) => PathBuf::from("runs").join(&s.name),
+            let out = match resumed_out(&scene, out, &resume, "run") {
+                Ok(o) => o.unwrap_or_else(|| PathBuf::from("runs").join(&s.name)),
+                Err(e) => return fail(e),
             };
             for w in s.warnings() {
                 eprintln!("{}: warning: {w}", scene.display());
@@ -311,7 +470,7 @@ fn main() -> ExitCode {
                 resume: resume.is_some(),
                 stop: Some(&STOP),
             };
-            match splashdown::with_threads(threads, || run::run(&s, &opts)) {
+            match splashdown::with_threads(Some(workers.threads), || run::run(&s, &opts)) {
                 Ok(outcome) => {
                     let sum = &outcome.summary;
                     if !quiet || !outcome.healthy {

@@ -304,6 +304,24 @@ fn stability_gives_each_case_its_verdict_and_fails_on_a_wrong_one() {
     let o = splashdown(&["plot", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(is_png(&out.join("energy_drift.png")));
+
+    // Three cases two at a time: the same verdicts, all but wall times.
+    let parallel = tmp.path().join("stab2");
+    let o = splashdown(&[
+        "stability",
+        calm.to_str().unwrap(),
+        soft.to_str().unwrap(),
+        wrong.to_str().unwrap(),
+        "--jobs",
+        "2",
+        "--out",
+        parallel.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert_eq!(
+        without_wall_times(&parallel.join("stability.csv")),
+        without_wall_times(&out.join("stability.csv"))
+    );
 }
 
 #[test]
@@ -431,4 +449,496 @@ fn the_stability_suite_loads_and_has_every_case_it_documents() {
     assert_eq!(by_name("jittered").scene.jitter.map(|j| j.0), Some(0.2));
     let steel = &by_name("steel_entry").scene;
     assert_eq!(steel.bodies[0].velocity[1], -20.0);
+}
+
+/// The pixels of a PNG: width, height and RGB(A) rows.
+fn decode_png(path: &Path) -> (usize, usize, usize, Vec<u8>) {
+    let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let channels = info.color_type.samples();
+    (info.width as usize, info.height as usize, channels, buf)
+}
+
+/// How many groups of dark pixels (tick labels) a chart has beside each
+/// axis: below the x axis past its tick marks, and left of the y axis. The
+/// axes are the row and the column with the most dark pixels (the axis
+/// lines); groups are runs of columns (rows) with ink, 6 px apart or more.
+fn tick_label_groups(path: &Path) -> (usize, usize) {
+    let (w, h, n, px) = decode_png(path);
+    let dark = |x: usize, y: usize| {
+        let i = (y * w + x) * n;
+        px[i] < 110 && px[i + 1] < 110 && px[i + 2] < 110
+    };
+    let axis_row = (0..h)
+        .max_by_key(|&y| (0..w).filter(|&x| dark(x, y)).count())
+        .unwrap();
+    let axis_col = (0..w)
+        .max_by_key(|&x| (0..h).filter(|&y| dark(x, y)).count())
+        .unwrap();
+    let groups = |inked: Vec<bool>| {
+        let (mut count, mut gap) = (0, usize::MAX);
+        for ink in inked {
+            if ink {
+                if gap >= 6 {
+                    count += 1;
+                }
+                gap = 0;
+            } else {
+                gap = gap.saturating_add(1);
+            }
+        }
+        count
+    };
+    let below = (axis_row + 8)..(axis_row + 30).min(h);
+    let x_labels = groups(
+        (axis_col + 1..w)
+            .map(|x| below.clone().any(|y| dark(x, y)))
+            .collect(),
+    );
+    let left = axis_col.saturating_sub(70)..axis_col.saturating_sub(8);
+    let y_labels = groups(
+        (0..axis_row)
+            .map(|y| left.clone().any(|x| dark(x, y)))
+            .collect(),
+    );
+    (x_labels, y_labels)
+}
+
+#[test]
+fn sweep_charts_number_every_axis_whether_narrow_or_wide() {
+    let tmp = tempfile::tempdir().unwrap();
+    // The headline case: errors of 26-31 mm over 1.7-8.5 s, less than a
+    // decade either way; and a sweep spanning decades on both axes.
+    let narrow = [(1.7, 0.0312), (3.9, 0.0281), (2.6, 0.0297), (8.5, 0.0263)];
+    let wide = [(0.5, 0.3), (12.0, 0.02), (300.0, 1.5e-3), (2000.0, 1e-4)];
+    for (name, points) in [("narrow", narrow), ("wide", wide)] {
+        let dir = tmp.path().join(name);
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut csv = String::from(
+            "run,variant,model,dx,model_label,status,steps,wall_seconds,particles_total,particle_steps_per_second,err_ref_rms,reason\n",
+        );
+        for (i, (wall, err)) in points.iter().enumerate() {
+            let (model, dx) = (["ns", "lans"][i / 2], [0.02, 0.015][i % 2]);
+            csv += &format!(
+                "{model}_dx{dx},{model},{model},{dx},{model},ok,100,{wall},1000,1e5,{err},\n"
+            );
+        }
+        std::fs::write(dir.join("sweep.csv"), csv).unwrap();
+        let o = splashdown(&["plot", dir.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let chart = dir.join("error_vs_runtime.png");
+        assert!(is_png(&chart));
+        let (x, y) = tick_label_groups(&chart);
+        assert!(x >= 3, "{name}: {x} tick labels under the x axis");
+        assert!(y >= 3, "{name}: {y} tick labels left of the y axis");
+    }
+}
+
+/// A sweep table without its wall-time columns, which alone may differ
+/// between two sweeps of one plan (serial or parallel, sharded or not).
+fn without_wall_times(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    const WALL: [&str; 2] = ["wall_seconds", "particle_steps_per_second"];
+    let (header, rows) = read_csv(path);
+    let keep: Vec<usize> = (0..header.len())
+        .filter(|&i| !WALL.contains(&header[i].as_str()))
+        .collect();
+    let pick = |r: &[String]| keep.iter().map(|&i| r[i].clone()).collect::<Vec<_>>();
+    (pick(&header), rows.iter().map(|r| pick(r)).collect())
+}
+
+#[test]
+fn parallel_sweep_gives_the_serial_sweeps_results() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = write(tmp.path(), "still.rhai", STILL);
+    let mut tables = Vec::new();
+    for jobs in ["1", "2"] {
+        let out = tmp.path().join(format!("jobs{jobs}"));
+        let o = splashdown(&[
+            "sweep",
+            scene.to_str().unwrap(),
+            "--vary",
+            "dx=0.04,0.03",
+            "--vary",
+            "c=20,30",
+            "--jobs",
+            jobs,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let md = std::fs::read_to_string(out.join("sweep.md")).unwrap();
+        assert!(md.contains(&format!("{jobs} at a time")), "{md}");
+        tables.push(without_wall_times(&out.join("sweep.csv")));
+    }
+    assert_eq!(tables[0].1.len(), 4);
+    assert!(tables[0].0.iter().any(|h| h == "steps"));
+    assert_eq!(tables[0], tables[1]);
+}
+
+#[test]
+fn thread_counts_far_above_the_cores_are_refused_and_above_them_warned() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = write(tmp.path(), "still.rhai", STILL);
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let scene = scene.to_str().unwrap();
+    let out = tmp.path().join("out");
+    let out = out.to_str().unwrap();
+    let far = (100 * cores).to_string();
+    for args in [
+        vec!["run", scene, "--threads", &far, "--out", out],
+        vec![
+            "sweep",
+            scene,
+            "--vary",
+            "dx=0.04",
+            "--threads",
+            &far,
+            "--out",
+            out,
+        ],
+        vec![
+            "sweep", scene, "--vary", "dx=0.04", "--jobs", &far, "--out", out,
+        ],
+    ] {
+        let o = splashdown(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("hint:"), "{}", stderr(&o));
+        assert!(!Path::new(out).exists(), "{args:?} ran");
+    }
+    // --jobs 2 x --threads <cores>: more threads than cores, said so.
+    let c = cores.to_string();
+    let o = splashdown(&[
+        "sweep",
+        scene,
+        "--vary",
+        "dx=0.04",
+        "--jobs",
+        "2",
+        "--threads",
+        &c,
+        "--out",
+        out,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let warned = format!("--jobs 2 x --threads {cores} = {} threads", 2 * cores);
+    assert!(stderr(&o).contains(&warned), "{}", stderr(&o));
+}
+
+#[test]
+fn an_output_folder_that_cannot_be_made_is_named_with_a_hint() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = write(tmp.path(), "still.rhai", STILL);
+    let plain = write(tmp.path(), "plain", "not a folder");
+    let out = plain.join("run");
+    let o = splashdown(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!(
+            "{}: error: cannot create the output folder",
+            out.display()
+        )),
+        "{err}"
+    );
+    assert!(
+        err.contains(&format!("hint: {} is a plain file", plain.display())),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_full_disk_ends_with_status_4_and_a_summary_saying_why() {
+    // /dev/full fails every write with "no space left on device".
+    if !Path::new("/dev/full").exists() {
+        eprintln!("no /dev/full here: skipped");
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = write(tmp.path(), "still.rhai", STILL);
+    let out = tmp.path().join("run");
+    std::fs::create_dir_all(&out).unwrap();
+    std::os::unix::fs::symlink("/dev/full", out.join("series.csv")).unwrap();
+    let o = splashdown(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("series.csv") && err.contains("hint: the disk is full"),
+        "{err}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "failed");
+    assert!(
+        summary["reason"].as_str().unwrap().contains("series.csv"),
+        "{summary}"
+    );
+}
+
+#[test]
+fn two_shards_merged_are_the_unsharded_sweep_and_a_missing_or_doubled_shard_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = write(tmp.path(), "still.rhai", STILL);
+    let sweep = |out: &Path, extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            scene.to_str().unwrap(),
+            "--vary",
+            "dx=0.04,0.03",
+            "--vary",
+            "c=20,30,40",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = splashdown(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+    };
+    let whole = tmp.path().join("whole");
+    sweep(&whole, &[]);
+    let shards = [tmp.path().join("s1"), tmp.path().join("s2")];
+    sweep(&shards[0], &["--shard", "1/2"]);
+    sweep(&shards[1], &["--shard", "2/2"]);
+    let (_, part) = read_csv(&shards[0].join("sweep.csv"));
+    assert_eq!(part.len(), 3, "6 runs in 2 shards");
+    let merged = tmp.path().join("merged");
+    let dirs = |d: &[&Path]| {
+        d.iter()
+            .map(|p| p.to_str().unwrap().to_string())
+            .collect::<Vec<_>>()
+    };
+    let mut args = vec!["sweep".to_string(), "merge".into()];
+    args.extend(dirs(&[&shards[1], &shards[0]]));
+    args.extend(["--out".into(), merged.to_str().unwrap().into()]);
+    let o = splashdown(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = without_wall_times(&whole.join("sweep.csv"));
+    assert_eq!(table.1.len(), 6);
+    assert_eq!(without_wall_times(&merged.join("sweep.csv")), table);
+    // Still water compares with no data, so it has no chart, only the report.
+    assert!(merged.join("sweep.md").is_file());
+    assert!(merged.join(&table.1[0][0]).join("summary.json").is_file());
+    // A shard missing, or one given twice: refused, named.
+    for (given, says) in [
+        (vec![&shards[0]], "shard 2/2 missing"),
+        (
+            vec![&shards[0], &shards[0], &shards[1]],
+            "shard 1/2 is given twice",
+        ),
+    ] {
+        let mut args = vec!["sweep".to_string(), "merge".into()];
+        args.extend(given.iter().map(|p| p.to_str().unwrap().to_string()));
+        args.extend([
+            "--out".into(),
+            tmp.path().join("bad").to_str().unwrap().into(),
+        ]);
+        let o = splashdown(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{}", stderr(&o));
+        assert!(!tmp.path().join("bad").exists());
+    }
+}
+
+#[test]
+fn a_sweep_stopped_by_ctrl_c_resumes_to_the_same_table() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = write(tmp.path(), "still.rhai", STILL);
+    // A quick run, then a slow one to stop midway.
+    let args = |out: &Path| {
+        vec![
+            "sweep".to_string(),
+            scene.to_str().unwrap().into(),
+            "--vary".into(),
+            "dx=0.04,0.01".into(),
+            "--set".into(),
+            "t_end=0.1".into(),
+            "--threads".into(),
+            "1".into(),
+            "--out".into(),
+            out.to_str().unwrap().into(),
+        ]
+    };
+    let whole = tmp.path().join("whole");
+    let o = splashdown(&args(&whole).iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", stderr(&o));
+
+    let out = tmp.path().join("stopped");
+    let child = Command::new(env!("CARGO_BIN_EXE_splashdown"))
+        .args(args(&out))
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let slow = out.join("dx0.01");
+    let start = std::time::Instant::now();
+    while !slow.join("series.csv").is_file() {
+        assert!(
+            start.elapsed().as_secs() < 60,
+            "the second run never started"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    let (header, rows) = read_csv(&out.join("sweep.csv"));
+    assert_eq!(rows.len(), 2, "{rows:?}");
+    assert_eq!(cell(&header, &rows[0], "status"), "ok");
+    assert_eq!(cell(&header, &rows[1], "status"), "interrupted");
+    assert!(!checkpoints(&slow).is_empty());
+
+    let mut again = args(&out);
+    let at = again.iter().position(|a| a == "--out").unwrap();
+    again[at] = "--resume".into();
+    let o = splashdown(&again.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("dx0.04: about") && err.contains("(finished before: kept)"),
+        "{err}"
+    );
+    assert!(err.contains("(resumed from its checkpoint)"), "{err}");
+    assert_eq!(
+        without_wall_times(&out.join("sweep.csv")),
+        without_wall_times(&whole.join("sweep.csv"))
+    );
+    // The resumed run's series is the uninterrupted one's, byte for byte.
+    assert_eq!(
+        std::fs::read(slow.join("series.csv")).unwrap(),
+        std::fs::read(whole.join("dx0.01").join("series.csv")).unwrap()
+    );
+}
+
+fn checkpoints(run: &Path) -> Vec<PathBuf> {
+    std::fs::read_dir(run.join("checkpoints"))
+        .map(|d| d.flatten().map(|e| e.path()).collect())
+        .unwrap_or_default()
+}
+
+/// Decodes standard base64 (the report's data URIs).
+fn unbase64(text: &str) -> Vec<u8> {
+    const ABC: &[u8] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let digits: Vec<u32> = text
+        .bytes()
+        .filter(|&b| b != b'=')
+        .map(|b| ABC.iter().position(|&a| a == b).expect("a base64 digit") as u32)
+        .collect();
+    let mut out = Vec::new();
+    for chunk in digits.chunks(4) {
+        let n = chunk
+            .iter()
+            .enumerate()
+            .fold(0, |n, (k, d)| n | d << (18 - 6 * k));
+        for k in 0..chunk.len() - 1 {
+            out.push((n >> (16 - 8 * k)) as u8);
+        }
+    }
+    out
+}
+
+/// A small sweep of the dam break (it has reference data, so charts) and
+/// its report; returns the report's path and its text.
+fn sweep_report(tmp: &Path) -> (PathBuf, String) {
+    let out = tmp.join("sweep");
+    let o = splashdown(&[
+        "sweep",
+        dam_break().to_str().unwrap(),
+        "--vary",
+        "dx=0.02,0.015",
+        "--set",
+        "t_end=0.05",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = splashdown(&["report", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let path = out.join("report.html");
+    let html = std::fs::read_to_string(&path).unwrap();
+    (path, html)
+}
+
+#[test]
+fn the_report_is_one_page_with_every_plot_inlined() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (path, html) = sweep_report(tmp.path());
+    let dir = path.parent().unwrap();
+    // Every PNG of the sweep and of its runs is in the page, and decodes.
+    let pngs = |d: &Path| {
+        std::fs::read_dir(d)
+            .unwrap()
+            .flatten()
+            .filter(|e| e.path().extension().is_some_and(|x| x == "png"))
+            .count()
+    };
+    let expected = pngs(dir) + pngs(&dir.join("dx0.02")) + pngs(&dir.join("dx0.015"));
+    let images: Vec<&str> = html.split("<img ").skip(1).collect();
+    assert_eq!(images.len(), expected);
+    assert!(expected >= 5, "{expected} plots");
+    for img in images {
+        let data = img
+            .split("src=\"data:image/png;base64,")
+            .nth(1)
+            .expect("an inlined PNG")
+            .split('"')
+            .next()
+            .unwrap();
+        assert!(unbase64(data).starts_with(b"\x89PNG\r\n\x1a\n"));
+    }
+    // Nothing to fetch: no link out of the page.
+    for outside in ["http://", "https://", "file://", "src=\"/", "href="] {
+        assert!(!html.contains(outside), "the report refers to {outside}");
+    }
+    for part in [
+        "Convergence with dx",
+        "instruction set",
+        "scene fingerprint",
+        "Parameters",
+    ] {
+        assert!(html.contains(part), "no {part} in the report");
+    }
+}
+
+/// Opt-in (`cargo test --release --test harness -- --ignored`, with
+/// `chromium` on PATH; `.ci/run` installs it when SPLASHDOWN_BROWSER_TESTS=1):
+/// the report loaded in headless Chromium shows every image.
+#[test]
+#[ignore = "needs chromium; run with --ignored"]
+fn the_report_opens_in_a_browser_with_every_image_loaded() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (path, html) = sweep_report(tmp.path());
+    let images = html.matches("<img ").count();
+    let o = Command::new("chromium")
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--dump-dom",
+            &format!("file://{}", path.display()),
+        ])
+        .output()
+        .expect("chromium on PATH");
+    let dom = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        dom.contains(&format!("data-images=\"{images}/{images}\"")),
+        "{}",
+        &dom[..dom.len().min(500)]
+    );
 }
