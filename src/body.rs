@@ -16,6 +16,7 @@
 
 use crate::dim::{cross, Vector};
 use crate::particles::{Kind, Particles};
+use crate::polygon::Polygon;
 use std::f64::consts::PI;
 
 /// Layers of body particles (the seed's three).
@@ -25,10 +26,17 @@ pub const LAYERS: usize = 3;
 pub const NO_BODY: u32 = u32::MAX;
 
 /// A body's shape, centred on its centre of mass.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
-    Circle { radius: f64 },
-    Rectangle { width: f64, height: f64 },
+    Circle {
+        radius: f64,
+    },
+    Rectangle {
+        width: f64,
+        height: f64,
+    },
+    /// A simple polygon (`crate::polygon`), in the body frame.
+    Polygon(std::sync::Arc<Polygon>),
 }
 
 impl Shape {
@@ -36,6 +44,7 @@ impl Shape {
         match *self {
             Shape::Circle { radius } => PI * radius * radius,
             Shape::Rectangle { width, height } => width * height,
+            Shape::Polygon(ref p) => p.area(),
         }
     }
 
@@ -44,6 +53,7 @@ impl Shape {
         match *self {
             Shape::Circle { radius } => 0.5 * radius * radius,
             Shape::Rectangle { width, height } => (width * width + height * height) / 12.0,
+            Shape::Polygon(ref p) => p.inertia_per_mass(),
         }
     }
 
@@ -52,6 +62,7 @@ impl Shape {
         match *self {
             Shape::Circle { radius } => radius,
             Shape::Rectangle { width, height } => 0.5 * (width * width + height * height).sqrt(),
+            Shape::Polygon(ref p) => p.bounding_radius(),
         }
     }
 
@@ -66,6 +77,7 @@ impl Shape {
                     0.5 * (s * width + c * height),
                 )
             }
+            Shape::Polygon(ref p) => p.extent(angle),
         }
     }
 
@@ -76,6 +88,7 @@ impl Shape {
             Shape::Rectangle { width, height } => {
                 p.x.abs() < 0.5 * width + margin && p.y.abs() < 0.5 * height + margin
             }
+            Shape::Polygon(ref poly) => poly.contains(p, margin),
         }
     }
 
@@ -116,6 +129,7 @@ impl Shape {
                     }
                 }
             }
+            Shape::Polygon(ref p) => out = p.layout(dx, LAYERS),
         }
         out
     }
@@ -149,6 +163,7 @@ impl Shape {
                     mirror_y
                 }
             }
+            Shape::Polygon(ref poly) => poly.ghost(p),
         }
     }
 
@@ -171,6 +186,7 @@ impl Shape {
                     Vector::new(-a, -b),
                 ]
             }
+            Shape::Polygon(ref p) => p.outline(),
         }
     }
 }
@@ -254,7 +270,7 @@ impl Body {
             _ => spec.omega,
         };
         Body {
-            shape: spec.shape,
+            shape: spec.shape.clone(),
             mass: spec.mass,
             inertia: spec.inertia,
             translation: spec.translation,

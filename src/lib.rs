@@ -46,6 +46,7 @@ pub mod output;
 pub mod particles;
 pub mod physics;
 pub mod pipeline;
+pub mod polygon;
 pub mod probe;
 pub mod reference;
 pub mod run;

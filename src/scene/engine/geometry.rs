@@ -138,8 +138,9 @@ pub(super) fn body(engine: &mut Engine, b: &Shared, name: &'static str) {
 }
 
 /// The keys `body(#{...})` takes.
-const BODY_KEYS: [&str; 16] = [
+const BODY_KEYS: [&str; 17] = [
     "shape",
+    "vertices",
     "x",
     "y",
     "radius",
@@ -179,22 +180,25 @@ fn body_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<BodySpec> 
         None => {
             return fail(
                 ctx,
-                "body(): the key `shape` is missing (\"circle\" or \"rectangle\")".into(),
+                "body(): the key `shape` is missing (\"circle\", \"rectangle\" or \"polygon\")"
+                    .into(),
             )
         }
     };
     // A key of the other shape would be silently ignored.
     let foreign: &[&str] = match shape_name.as_str() {
-        "circle" => &["width", "height"],
-        "rectangle" => &["radius"],
+        "circle" => &["width", "height", "vertices"],
+        "rectangle" => &["radius", "vertices"],
+        "polygon" => &["radius", "width", "height", "x", "y", "angle"],
         _ => &[],
     };
     if let Some(key) = foreign.iter().find(|k| spec.contains_key(**k)) {
         return fail(
             ctx,
-            format!("body(): a {shape_name} has no `{key}`{HINT}a circle takes `radius`, a rectangle `width` and `height`"),
+            format!("body(): a {shape_name} has no `{key}`{HINT}a circle takes `radius`, a rectangle `width` and `height` (each with `x`, `y`, `angle`), a polygon `vertices` in the scene's coordinates (its centre is their centroid)"),
         );
     }
+    let mut centroid = None;
     let shape = match shape_name.as_str() {
         "circle" => Shape::Circle {
             radius: pos("radius")?,
@@ -203,12 +207,17 @@ fn body_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<BodySpec> 
             width: pos("width")?,
             height: pos("height")?,
         },
+        "polygon" => {
+            let (polygon, c) = polygon(ctx, get("vertices"))?;
+            centroid = Some([c.x, c.y]);
+            Shape::Polygon(std::sync::Arc::new(polygon))
+        }
         other => {
             return fail(
                 ctx,
                 format!(
-                    "body(): unknown shape \"{other}\"{}; known: circle, rectangle",
-                    did_you_mean(other, ["circle", "rectangle"])
+                    "body(): unknown shape \"{other}\"{}; known: circle, rectangle, polygon",
+                    did_you_mean(other, ["circle", "rectangle", "polygon"])
                 ),
             )
         }
@@ -238,8 +247,11 @@ fn body_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<BodySpec> 
         None => mass * shape.inertia_per_mass(),
     };
     Ok(BodySpec {
+        centre: match centroid {
+            Some(c) => c,
+            None => [number("x", None)?, number("y", None)?],
+        },
         shape,
-        centre: [number("x", None)?, number("y", None)?],
         angle: number("angle", Some(0.0))?,
         mass,
         inertia,
@@ -255,5 +267,56 @@ fn body_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<BodySpec> 
             }
         },
         line: line_of(ctx),
+    })
+}
+
+/// The `vertices` of a polygon body: `[[x0, y0], [x1, y1], ...]` in the
+/// scene's coordinates, a simple outline of either orientation.
+fn polygon(
+    ctx: &NativeCallContext,
+    vertices: Option<&Dynamic>,
+) -> RhaiResult<(crate::polygon::Polygon, crate::dim::Vector)> {
+    let example = "e.g. vertices: [[0.0, 0.0], [0.6, 0.28], [-0.6, 0.28]]";
+    let Some(v) = vertices else {
+        return fail(
+            ctx,
+            format!("body(): a polygon needs its `vertices`{HINT}{example}"),
+        );
+    };
+    let Some(list) = v.read_lock::<rhai::Array>() else {
+        return fail(
+            ctx,
+            format!(
+                "body(): `vertices` must be an array of [x, y] pairs, not a {}{HINT}{example}",
+                v.type_name()
+            ),
+        );
+    };
+    let mut points = Vec::with_capacity(list.len());
+    for (i, p) in list.iter().enumerate() {
+        let pair = p.read_lock::<rhai::Array>();
+        match pair.as_deref().map(Vec::as_slice) {
+            Some([x, y]) => points.push([
+                num(ctx, x, "body", &format!("vertices[{i}][0]"))?,
+                num(ctx, y, "body", &format!("vertices[{i}][1]"))?,
+            ]),
+            _ => {
+                return fail(
+                    ctx,
+                    format!(
+                        "body(): vertex {i} of `vertices` is not an [x, y] pair{HINT}{example}"
+                    ),
+                )
+            }
+        }
+    }
+    crate::polygon::Polygon::new(&points).map_err(|e| {
+        let hint = match e {
+            crate::polygon::Refusal::SelfIntersecting(..) => {
+                "list the vertices in order around the outline (a simple polygon: no edge crosses another)"
+            }
+            _ => example,
+        };
+        fail::<()>(ctx, format!("body(): {e}{HINT}{hint}")).unwrap_err()
     })
 }
