@@ -230,6 +230,8 @@ pub struct BodySpec {
     pub omega: f64,
     pub translation: Motion,
     pub rotation: Motion,
+    /// The path of its prescribed degrees of freedom (`motion` key), if given.
+    pub path: Option<crate::motion::Path>,
     /// The body's own boundary model (`boundary` key), if not the scene's.
     pub boundary: Option<crate::boundary::Model>,
     pub line: usize,
@@ -256,6 +258,10 @@ pub struct Body {
     /// Force (N/m) and torque (N m/m) of the fluid and walls on the body.
     pub force: Vector,
     pub torque: f64,
+    /// The path of the prescribed degrees of freedom, and the initial
+    /// orientation its angle is measured from (both from the scene).
+    pub path: Option<crate::motion::Path>,
+    pub initial_angle: f64,
 }
 
 impl Body {
@@ -284,6 +290,8 @@ impl Body {
             omega_half: omega,
             force: Vector::zeros(),
             torque: 0.0,
+            path: spec.path.clone(),
+            initial_angle: spec.angle,
         }
     }
 
@@ -320,18 +328,63 @@ impl Body {
         (a, alpha)
     }
 
-    /// First kick of the leapfrog: the half-step velocities.
-    pub fn first_kick(&mut self, dt: f64, gravity: &Vector) {
+    /// The acceleration of the centre and the angular acceleration at the
+    /// reported time `t`: the path's for the degrees of freedom it gives,
+    /// `acceleration`'s for the others.
+    pub fn motion_acceleration(&self, gravity: &Vector, t: f64) -> Result<(Vector, f64), String> {
+        let (mut a, mut alpha) = self.acceleration(gravity);
+        if let Some(p) = &self.path {
+            if p.translates() {
+                let [x, y] = p.translation(t)?;
+                a = Vector::new(x.acceleration, y.acceleration);
+            }
+            if let Some(g) = &p.angle {
+                alpha = g.state(t)?.acceleration;
+            }
+        }
+        Ok((a, alpha))
+    }
+
+    /// The path's velocities at `t`, into the half-step (`half`) or the
+    /// end-of-step velocities.
+    fn path_velocity(&mut self, t: f64, half: bool) -> Result<(), String> {
+        let Some(p) = &self.path else { return Ok(()) };
+        let v = |g: &Option<crate::motion::Given>| g.as_ref().map_or(Ok(0.0), |g| g.velocity(t));
+        if p.translates() {
+            let u = Vector::new(v(&p.x)?, v(&p.y)?);
+            *(if half {
+                &mut self.vel_half
+            } else {
+                &mut self.vel
+            }) = u;
+        }
+        if p.rotates() {
+            let w = v(&p.angle)?;
+            *(if half {
+                &mut self.omega_half
+            } else {
+                &mut self.omega
+            }) = w;
+        }
+        Ok(())
+    }
+
+    /// First kick of the leapfrog: the half-step velocities (the path's at
+    /// the mid-step time `t_half`).
+    pub fn first_kick(&mut self, dt: f64, gravity: &Vector, t_half: f64) -> Result<(), String> {
         let (a, alpha) = self.acceleration(gravity);
         self.vel_half = self.vel + a * (0.5 * dt);
         self.omega_half = self.omega + alpha * (0.5 * dt);
+        self.path_velocity(t_half, true)
     }
 
-    /// Second kick: the end-of-step velocities, with the new force and torque.
-    pub fn second_kick(&mut self, dt: f64, gravity: &Vector) {
+    /// Second kick: the end-of-step velocities, with the new force and
+    /// torque (the path's at the end-of-step time `t`).
+    pub fn second_kick(&mut self, dt: f64, gravity: &Vector, t: f64) -> Result<(), String> {
         let (a, alpha) = self.acceleration(gravity);
         self.vel = self.vel_half + a * (0.5 * dt);
         self.omega = self.omega_half + alpha * (0.5 * dt);
+        self.path_velocity(t, false)
     }
 
     /// Writes the body's moving state into a checkpoint (its shape, mass
@@ -362,10 +415,25 @@ impl Body {
         Ok(())
     }
 
-    /// Drift: centre and orientation by tau at the half-step velocities.
-    pub fn drift(&mut self, tau: f64) {
+    /// Drift: centre and orientation by tau at the half-step velocities,
+    /// then each displacement the path gives placed at its value at the
+    /// time `t` the drift ends.
+    pub fn drift(&mut self, tau: f64, t: f64) -> Result<(), String> {
         self.centre += self.vel_half * tau;
         self.angle += self.omega_half * tau;
+        let Some(p) = &self.path else { return Ok(()) };
+        let d =
+            |g: &Option<crate::motion::Given>| g.as_ref().map_or(Ok(None), |g| g.displacement(t));
+        if let Some(x) = d(&p.x)? {
+            self.centre.x = self.initial_centre.x + x;
+        }
+        if let Some(y) = d(&p.y)? {
+            self.centre.y = self.initial_centre.y + y;
+        }
+        if let Some(a) = d(&p.angle)? {
+            self.angle = self.initial_angle + a;
+        }
+        Ok(())
     }
 }
 

@@ -41,6 +41,7 @@ pub mod health;
 pub mod integrator;
 pub mod kernel;
 pub mod model;
+pub mod motion;
 pub mod neighbours;
 pub mod output;
 pub mod particles;

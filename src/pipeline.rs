@@ -238,6 +238,13 @@ impl Pipeline {
         Ok(())
     }
 
+    /// Sets the gravity of the fluid's momentum equation, the bodies' and
+    /// the boundary pass's (a moving tank's frame changes it every step).
+    pub fn set_gravity(&mut self, g: Vector) {
+        self.gravity = g;
+        self.scheme.gravity.g = g;
+    }
+
     /// The boundary pass (docs/method.md §8): the density, pressure and
     /// viscous velocity of the wall and body particles of every model but
     /// DBC, from the fluid at the current densities and pressures.

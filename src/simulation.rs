@@ -2,6 +2,7 @@
 //! the step that advances them (neighbours -> passes -> integration -> health).
 
 use crate::body::{self, Body};
+use crate::dim::Vector;
 use crate::energy::Accounting;
 use crate::health::{self, Unstable};
 use crate::integrator::{self, StepLimits};
@@ -22,6 +23,13 @@ fn body_reach(ps: &Particles, n: usize) -> Vec<f64> {
         }
     }
     reach
+}
+
+/// A body's path that could not be evaluated, as the reason a run stops.
+fn motion_failed(body: usize, e: String) -> Unstable {
+    Unstable {
+        reason: format!("the motion of body {} failed: {e}", body + 1),
+    }
 }
 
 /// Wall time spent in each part of the step.
@@ -88,6 +96,12 @@ pub struct Simulation {
     /// Stop when a moving particle is this far (m) beyond the tank's inner
     /// faces [x0, y0, x1] (checked every step).
     pub max_wall_penetration: Option<(f64, [f64; 3])>,
+    /// The reported time at the start (s), which paths are functions of.
+    time_origin: f64,
+    /// The scene's gravity, and the tank's path: the run is in the tank's
+    /// frame, where the fluid and bodies feel g - a_tank(t).
+    gravity: Vector,
+    tank_motion: Option<crate::motion::Path>,
 }
 
 impl Simulation {
@@ -96,7 +110,7 @@ impl Simulation {
     pub fn new(scene: &Scene) -> Result<Self, Unstable> {
         let mut sim = Self::assemble(scene);
         sim.check_positions()?;
-        sim.evaluate();
+        sim.evaluate()?;
         sim.check_state()?;
         sim.dt_first = sim.dt_limit;
         sim.min_dt = scene.health.min_dt.unwrap_or(1e-6 * sim.dt_first);
@@ -144,6 +158,9 @@ impl Simulation {
             energy0: 0.0,
             max_energy_drift: scene.health.max_energy_drift,
             max_wall_penetration,
+            time_origin: scene.run.time_origin,
+            gravity: f.gravity(),
+            tank_motion: scene.tank_motion.clone(),
         };
         sim.body_reach = body_reach(&sim.particles, sim.bodies.len());
         sim.energy0 = sim.energy().total();
@@ -242,6 +259,9 @@ impl Simulation {
             return Err("its neighbour-list positions are not in cell order".into());
         }
         sim.neighbours = Neighbours::on_sorted(grid, &sim.built_on);
+        // The gravity of the tank's frame at the checkpoint's time, as the
+        // last momentum pass left it.
+        sim.tank_frame().map_err(|e| e.reason)?;
         // (`body_reach`, set by `assemble`, depends only on the body-frame
         // offsets, which the checkpoint holds unchanged, in another order.)
         Ok(sim)
@@ -290,7 +310,8 @@ impl Simulation {
 
     /// The filter pass (if the model has one), the momentum pass, then the
     /// force and torque on each body (eqs. 19, 20).
-    fn momentum(&mut self) {
+    fn momentum(&mut self) -> Result<(), Unstable> {
+        self.tank_frame()?;
         if self.pipeline.model.filter_pass() {
             let t0 = Instant::now();
             self.pipeline.filter(&self.particles, &self.neighbours);
@@ -298,21 +319,24 @@ impl Simulation {
         }
         let t0 = Instant::now();
         if self.pipeline.boundary.has_pass() {
-            let g = self.pipeline.gravity;
+            let (g, t) = (self.pipeline.gravity, self.now());
             self.pipeline.body_motion = self
                 .bodies
                 .iter()
-                .map(|b| {
-                    let (acc, alpha) = b.acceleration(&g);
-                    crate::boundary::RigidMotion {
+                .enumerate()
+                .map(|(i, b)| {
+                    let (acc, alpha) = b
+                        .motion_acceleration(&g, t)
+                        .map_err(|e| motion_failed(i, e))?;
+                    Ok(crate::boundary::RigidMotion {
                         centre: b.centre,
                         angle: b.angle,
                         acc,
                         alpha,
                         omega: b.omega_half,
-                    }
+                    })
                 })
-                .collect();
+                .collect::<Result<_, Unstable>>()?;
         }
         self.pipeline
             .momentum(&mut self.particles, &self.neighbours);
@@ -322,6 +346,7 @@ impl Simulation {
             body::reduce_forces(&self.particles, &mut self.bodies);
             self.timings.bodies += t1.elapsed();
         }
+        Ok(())
     }
 
     /// Drifts the fluid by tau, with the model's drift correction if it has
@@ -335,20 +360,41 @@ impl Simulation {
         }
     }
 
-    /// Drifts the bodies by tau and places their particles.
-    fn drift_bodies(&mut self, tau: f64) {
-        for b in &mut self.bodies {
-            b.drift(tau);
+    /// Drifts the bodies by tau, to the reported time `t`, and places
+    /// their particles.
+    fn drift_bodies(&mut self, tau: f64, t: f64) -> Result<(), Unstable> {
+        for (i, b) in self.bodies.iter_mut().enumerate() {
+            b.drift(tau, t).map_err(|e| motion_failed(i, e))?;
         }
         body::place_particles(&mut self.particles, &self.bodies);
+        Ok(())
+    }
+
+    /// The reported time of the current state (s).
+    fn now(&self) -> f64 {
+        self.time_origin + self.t
+    }
+
+    /// In a moving tank's frame, the gravity the fluid and bodies feel at
+    /// the current time: g - a_tank(t) (docs/method.md §4).
+    fn tank_frame(&mut self) -> Result<(), Unstable> {
+        let Some(p) = &self.tank_motion else {
+            return Ok(());
+        };
+        let [x, y] = p.translation(self.now()).map_err(|e| Unstable {
+            reason: format!("the tank's motion failed: {e}"),
+        })?;
+        let g = self.gravity - Vector::new(x.acceleration, y.acceleration);
+        self.pipeline.set_gravity(g);
+        Ok(())
     }
 
     /// The rates of the initial state.
-    fn evaluate(&mut self) {
+    fn evaluate(&mut self) -> Result<(), Unstable> {
         self.particles.vel_half.clone_from(&self.particles.vel);
         self.rebuild(self.skin);
         self.continuity();
-        self.momentum();
+        self.momentum()
     }
 
     /// Advances by one leapfrog step (see `integrator`) of at most
@@ -368,10 +414,14 @@ impl Simulation {
         let dt = self.dt_limit.min(dt_max);
         let has_bodies = !self.bodies.is_empty();
         let t0 = Instant::now();
+        let (t_half, t_end) = (self.now() + 0.5 * dt, self.now() + dt);
         if has_bodies {
             let g = self.pipeline.gravity;
-            self.bodies.iter_mut().for_each(|b| b.first_kick(dt, &g));
-            self.drift_bodies(0.5 * dt);
+            for (i, b) in self.bodies.iter_mut().enumerate() {
+                b.first_kick(dt, &g, t_half)
+                    .map_err(|e| motion_failed(i, e))?;
+            }
+            self.drift_bodies(0.5 * dt, t_half)?;
         }
         let u_max = integrator::first_kick(&mut self.particles, dt);
         let u_max = u_max
@@ -392,17 +442,20 @@ impl Simulation {
         integrator::advance_density(&mut self.particles, dt);
         self.drift_fluid(0.5 * dt);
         if has_bodies {
-            self.drift_bodies(0.5 * dt);
+            self.drift_bodies(0.5 * dt, t_end)?;
         }
         self.timings.integrate += t1.elapsed();
         self.moved += half_drift;
         self.check_positions()?;
-        self.momentum();
+        self.momentum()?;
         let t2 = Instant::now();
         integrator::second_kick(&mut self.particles, dt);
         if has_bodies {
             let g = self.pipeline.gravity;
-            self.bodies.iter_mut().for_each(|b| b.second_kick(dt, &g));
+            for (i, b) in self.bodies.iter_mut().enumerate() {
+                b.second_kick(dt, &g, t_end)
+                    .map_err(|e| motion_failed(i, e))?;
+            }
             body::set_velocities(&mut self.particles, &self.bodies);
         }
         self.timings.integrate += t2.elapsed();

@@ -21,6 +21,7 @@ mod fluid;
 mod geometry;
 mod measure;
 mod model;
+mod motion;
 mod param;
 mod run_control;
 mod sandbox;
@@ -49,6 +50,7 @@ struct Builder {
     model: Model,
     boundary: Option<crate::boundary::Model>,
     tank: Option<Tank>,
+    tank_motion: Option<(crate::motion::Path, Line)>,
     blocks: Vec<Block>,
     bodies: Vec<BodySpec>,
     time_origin: f64,
@@ -99,7 +101,7 @@ use Forms::{Own, Positive};
 
 /// Every function of the scene language, and how it is registered: the
 /// one list of them (for registration, suggestions and docs).
-const TABLE: [(&str, Forms); 37] = [
+const TABLE: [(&str, Forms); 38] = [
     ("param", Own(param::param)),
     (
         "spacing",
@@ -144,6 +146,7 @@ const TABLE: [(&str, Forms); 37] = [
     ("xsph", Own(model::xsph)),
     ("boundary", Own(boundary::boundary)),
     ("tank", Own(geometry::tank)),
+    ("tank_motion", Own(motion::tank_motion)),
     ("fluid_block", Own(geometry::fluid_block)),
     ("body", Own(geometry::body)),
     ("run_until", Own(run_control::run_until)),
@@ -222,8 +225,8 @@ const TABLE: [(&str, Forms); 37] = [
 
 /// Every function the scene language registers (for suggestions and docs):
 /// the names of `TABLE`, in its order.
-pub const FUNCTIONS: [&str; 37] = {
-    let mut names = [""; 37];
+pub const FUNCTIONS: [&str; 38] = {
+    let mut names = [""; 38];
     let mut i = 0;
     while i < TABLE.len() {
         names[i] = TABLE[i].0;

@@ -219,6 +219,9 @@ pub struct Scene {
     /// (`boundary(...)`; default DBC).
     pub boundary: crate::boundary::Model,
     pub tank: Option<Tank>,
+    /// The tank's prescribed translation (`tank_motion`): the run is
+    /// computed in the tank's frame (`crate::simulation`).
+    pub tank_motion: Option<crate::motion::Path>,
     pub blocks: Vec<Block>,
     pub bodies: Vec<BodySpec>,
     pub run: RunControl,

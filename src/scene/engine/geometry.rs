@@ -138,7 +138,8 @@ pub(super) fn body(engine: &mut Engine, b: &Shared, name: &'static str) {
 }
 
 /// The keys `body(#{...})` takes.
-const BODY_KEYS: [&str; 17] = [
+const BODY_KEYS: [&str; 18] = [
+    "motion",
     "shape",
     "vertices",
     "x",
@@ -222,7 +223,43 @@ fn body_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<BodySpec> 
             )
         }
     };
+    let path = match get("motion") {
+        None => None,
+        Some(v) => match v.read_lock::<rhai::Map>() {
+            Some(m) => Some(super::motion::path(ctx, "body", &m, true)?),
+            None => {
+                return fail(
+                    ctx,
+                    format!("body(): `motion` must be a map of functions of time, not a {}{HINT}e.g. motion: #{{ x: |t| 0.01 * sin(2.0 * t) }}", v.type_name()),
+                )
+            }
+        },
+    };
+    // A degree of freedom the path gives takes neither a mode nor an
+    // initial velocity.
+    if let Some(p) = &path {
+        let given: &[(&str, bool)] = &[
+            ("translation", p.translates()),
+            ("vx", p.translates()),
+            ("vy", p.translates()),
+            ("rotation", p.rotates()),
+            ("omega", p.rotates()),
+        ];
+        if let Some((key, _)) = given.iter().find(|(k, g)| *g && spec.contains_key(*k)) {
+            return fail(
+                ctx,
+                format!("body(): `{key}` is given by the body's `motion`{HINT}leave `{key}` out; the path sets the motion and its velocity"),
+            );
+        }
+    }
     let motion = |key: &str| -> RhaiResult<Motion> {
+        let given = path.as_ref().is_some_and(|p| match key {
+            "translation" => p.translates(),
+            _ => p.rotates(),
+        });
+        if given {
+            return Ok(Motion::Prescribed);
+        }
         let name = choice(ctx, "body", spec, key, &Motion::NAMES)?;
         Ok(Motion::from_name(name).unwrap_or(Motion::Free))
     };
@@ -259,6 +296,7 @@ fn body_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<BodySpec> 
         omega: number("omega", Some(0.0))?,
         translation: motion("translation")?,
         rotation: motion("rotation")?,
+        path,
         boundary: match get("boundary") {
             None => None,
             Some(v) => {

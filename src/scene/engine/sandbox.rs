@@ -62,10 +62,63 @@ pub fn load_source(source: &str, path: &Path, overrides: &Overrides) -> Result<S
         .run_ast(&ast)
         .map_err(|e| within(script_error(path, source, &e), source))?;
     drop(engine);
-    let b = Arc::try_unwrap(builder)
+    let mut b = Arc::try_unwrap(builder)
         .map(|m| m.into_inner().unwrap_or_else(|p| p.into_inner()))
         .unwrap_or_else(|shared| std::mem::take(&mut *shared.lock().unwrap()));
+    attach_paths(&mut b, ast, path)?;
     finish(b, path)
+}
+
+/// Gives the path functions of the bodies and the tank an engine of their
+/// own (the sandbox, without the scene functions) and the compiled script,
+/// checks them at the start time, and sets each path body's initial
+/// velocity from its path.
+fn attach_paths(b: &mut Builder, ast: rhai::AST, path: &Path) -> Result<(), InputError> {
+    let any = b.tank_motion.is_some() || b.bodies.iter().any(|s| s.path.is_some());
+    if !any {
+        return Ok(());
+    }
+    let script = Arc::new(crate::motion::Script {
+        engine: sandboxed_engine(),
+        ast,
+    });
+    let t0 = b.time_origin;
+    let refuse = |line: Line, what: &str, e: String| {
+        InputError::new(path, format!("{what}: {e}"))
+            .line(line)
+            .hint(
+            "each function takes the time t (s) and returns a number; a displacement starts at 0",
+        )
+    };
+    if let Some((p, line)) = &mut b.tank_motion {
+        if b.tank.is_none() {
+            return Err(
+                InputError::new(path, "tank_motion(): the scene has no tank to move")
+                    .line(*line)
+                    .hint("add tank(...) before tank_motion(...)"),
+            );
+        }
+        p.attach(&script);
+        p.check(t0).map_err(|e| refuse(*line, "tank_motion()", e))?;
+    }
+    for s in &mut b.bodies {
+        let Some(p) = &mut s.path else { continue };
+        p.attach(&script);
+        p.check(t0)
+            .map_err(|e| refuse(s.line, "body(): its motion", e))?;
+        let [x, y] = p
+            .translation(t0)
+            .map_err(|e| refuse(s.line, "body(): its motion", e))?;
+        if p.translates() {
+            s.velocity = [x.velocity, y.velocity];
+        }
+        if let Some(a) = &p.angle {
+            s.omega = a
+                .velocity(t0)
+                .map_err(|e| refuse(s.line, "body(): its motion", e))?;
+        }
+    }
+    Ok(())
 }
 
 /// Every parameter a sweep or a case sets is one the script declares, and
@@ -161,6 +214,7 @@ fn finish(b: Builder, path: &Path) -> Result<Scene, InputError> {
         h_over_dx,
         fluid: b.fluid,
         tank: b.tank,
+        tank_motion: b.tank_motion.map(|(p, _)| p),
         blocks: b.blocks,
         bodies: b.bodies,
         run: RunControl {
