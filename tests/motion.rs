@@ -4,9 +4,8 @@
 
 mod common;
 
-use common::{column, scene_from};
+use common::{column, refusal, scene_from};
 use splashdown::output::series;
-use splashdown::scene::{self, params::Overrides};
 use std::path::Path;
 
 /// Two bodies flying through empty space, no fluid.
@@ -133,13 +132,6 @@ fn a_path_function_costs_microseconds() {
     let each = start.elapsed().as_secs_f64() / n as f64;
     eprintln!("one call of a path function: {:.2} us", each * 1e6);
     assert!(sum > 0.0 && each < 50e-6, "{each} s per call");
-}
-
-fn refusal(source: &str) -> splashdown::InputError {
-    match scene::load_source(source, Path::new("scene.rhai"), &Overrides::new()) {
-        Ok(_) => panic!("loaded:\n{source}"),
-        Err(e) => e,
-    }
 }
 
 /// A path that does not start at the initial pose, or returns no number,

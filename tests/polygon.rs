@@ -4,12 +4,10 @@
 
 mod common;
 
-use common::scene_from;
+use common::{refusal, scene_from};
 use splashdown::body::{Shape, LAYERS};
 use splashdown::dim::Vector;
 use splashdown::polygon::{Polygon, Refusal};
-use splashdown::scene::{self, params::Overrides};
-use std::path::Path;
 
 /// The free-fall wedge of the wedge entry scene: keel at the origin, 1.2 m
 /// breadth, 25 degrees deadrise (a 25-degree corner at each chine).
@@ -143,13 +141,6 @@ fn ghost_nodes_mirror_the_particles_across_the_outline() {
         (g - flank).normalize().dot(&n) > 1.0 - 1e-6,
         "along the normal"
     );
-}
-
-fn refusal(source: &str) -> splashdown::InputError {
-    match scene::load_source(source, Path::new("scene.rhai"), &Overrides::new()) {
-        Ok(_) => panic!("loaded:\n{source}"),
-        Err(e) => e,
-    }
 }
 
 /// Too few vertices, a crossing outline and a polygon outside the tank are

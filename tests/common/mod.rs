@@ -73,3 +73,11 @@ pub fn column(data: &(Vec<String>, Vec<Vec<f64>>), name: &str) -> Vec<f64> {
     let i = data.0.iter().position(|c| c == name).unwrap();
     data.1.iter().map(|r| r[i]).collect()
 }
+
+/// The error a scene's text is refused with (named `scene.rhai`).
+pub fn refusal(source: &str) -> splashdown::InputError {
+    match scene::load_source(source, Path::new("scene.rhai"), &Default::default()) {
+        Ok(_) => panic!("loaded:\n{source}"),
+        Err(e) => e,
+    }
+}
