@@ -47,7 +47,62 @@ fn measure(scene: &Scene, sim: &Simulation, probe: &Probe) -> f64 {
             b.initial_centre.y - b.centre.y
         }
         Probe::Pressure { x, y, .. } => pressure_at(scene, sim, Vector::new(*x, *y)),
+        Probe::SurfaceElevation { x, .. } => {
+            let (x0, width) = scene.tank.as_ref().map_or((0.0, 0.0), |t| (t.x0, t.width));
+            let volumes = fluid().map(|i| (ps.pos[i].x, ps.mass[i] / ps.rho[i]));
+            y0 + surface_elevation(volumes, *x, x0, x0 + width, dx)
+        }
     }
+}
+
+/// The depth of water above x (m): the fluid's area per unit width there,
+///   d(x) = sum_b V_b w(x - x_b) / integral_{x0}^{x1} w(x - s) ds,
+/// V_b = m_b / rho_b, w the 1D cubic B-spline of smoothing length 2 dx
+/// (support 4 dx each side), the denominator its part over the tank's
+/// floor [x0, x1] (1 away from the walls; it corrects the kernel cut by a
+/// wall, exact for a level surface there). Spray above x counts as depth.
+pub fn surface_elevation(
+    fluid: impl Iterator<Item = (f64, f64)>,
+    x: f64,
+    x0: f64,
+    x1: f64,
+    dx: f64,
+) -> f64 {
+    let h = 2.0 * dx;
+    let w = |r: f64| {
+        let q = r.abs() / h;
+        let s = if q < 1.0 {
+            1.0 - 1.5 * q * q + 0.75 * q * q * q
+        } else if q < 2.0 {
+            0.25 * (2.0 - q).powi(3)
+        } else {
+            0.0
+        };
+        s * 2.0 / (3.0 * h)
+    };
+    let depth: f64 = fluid.map(|(xb, v)| v * w(x - xb)).sum();
+    // Simpson's rule over the support within the floor.
+    let (a, b) = ((x - 2.0 * h).max(x0), (x + 2.0 * h).min(x1));
+    if b <= a {
+        return 0.0;
+    }
+    let n = 64;
+    let step = (b - a) / n as f64;
+    let part: f64 = (0..=n)
+        .map(|i| {
+            let c = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            c * w(x - (a + i as f64 * step))
+        })
+        .sum::<f64>()
+        * step
+        / 3.0;
+    depth / part
 }
 
 /// The width of the strip at the back wall that `column_height` reads, in dx.

@@ -23,8 +23,17 @@ pub struct ErrorEntry {
     pub metric: String,
     pub value: f64,
     pub unit: String,
-    /// Reference points inside the run's time span.
+    /// Reference points inside the run's time span (for a frequency, the
+    /// whole periods measured).
     pub points: usize,
+    /// A frequency check's measured and theoretical frequency (Hz) and the
+    /// measured damping ratio (`compare_frequency`; absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub measured: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub theory: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damping_ratio: Option<f64>,
 }
 
 /// Wall seconds per part of the step.

@@ -21,7 +21,8 @@ pub(super) fn compare(
     outputs: &mut Vec<String>,
 ) -> Result<Vec<ErrorEntry>, Error> {
     let column = |q: &str| series.column(q);
-    let errors = comparison_errors(scene, &column)?;
+    let mut errors = comparison_errors(scene, &column)?;
+    errors.extend(super::frequency::check(scene, &column, dir, outputs)?);
     let label = format!("{} (this run, {})", scene.name, scene.model.label());
     outputs.extend(comparison_plots(scene, &[(label, &column)], dir)?);
     Ok(errors)
@@ -55,6 +56,9 @@ pub fn comparison_errors(scene: &Scene, run: Columns) -> Result<Vec<ErrorEntry>,
                     value,
                     unit: c.unit.clone(),
                     points: m.points,
+                    measured: None,
+                    theory: None,
+                    damping_ratio: None,
                 });
             }
         }

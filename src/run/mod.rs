@@ -3,6 +3,7 @@
 
 mod compare;
 mod describe;
+mod frequency;
 mod restart;
 mod writer;
 

@@ -63,6 +63,7 @@ struct Builder {
     snapshots: Vec<f64>,
     probes: Vec<Probe>,
     comparisons: Vec<Comparison>,
+    frequency_checks: Vec<super::FrequencyCheck>,
     health: HealthLimits,
     jitter: Option<(f64, u64)>,
     sweep: Option<Sweep>,
@@ -101,7 +102,7 @@ use Forms::{Own, Positive};
 
 /// Every function of the scene language, and how it is registered: the
 /// one list of them (for registration, suggestions and docs).
-const TABLE: [(&str, Forms); 38] = [
+const TABLE: [(&str, Forms); 40] = [
     ("param", Own(param::param)),
     (
         "spacing",
@@ -189,7 +190,9 @@ const TABLE: [(&str, Forms); 38] = [
     ("snapshots", Own(run_control::snapshots)),
     ("probe", Own(measure::probe)),
     ("pressure_probe", Own(measure::pressure_probe)),
+    ("surface_elevation", Own(measure::surface_elevation)),
     ("compare", Own(measure::compare)),
+    ("compare_frequency", Own(measure::compare_frequency)),
     (
         "max_density_deviation",
         Positive {
@@ -225,8 +228,8 @@ const TABLE: [(&str, Forms); 38] = [
 
 /// Every function the scene language registers (for suggestions and docs):
 /// the names of `TABLE`, in its order.
-pub const FUNCTIONS: [&str; 38] = {
-    let mut names = [""; 38];
+pub const FUNCTIONS: [&str; 40] = {
+    let mut names = [""; 40];
     let mut i = 0;
     while i < TABLE.len() {
         names[i] = TABLE[i].0;

@@ -98,6 +98,10 @@ pub enum Probe {
     /// Pressure (Pa) at a point, the Shepard-normalised SPH interpolation
     /// over fluid particles.
     Pressure { name: String, x: f64, y: f64 },
+    /// The height y (m, scene coordinates) of the free surface above x:
+    /// the tank's floor plus the depth of water there
+    /// (`probe::surface_elevation`).
+    SurfaceElevation { name: String, x: f64 },
 }
 
 impl Probe {
@@ -107,7 +111,7 @@ impl Probe {
             Probe::Front => "front",
             Probe::ColumnHeight => "column_height",
             Probe::PenetrationDepth => "penetration_depth",
-            Probe::Pressure { name, .. } => name,
+            Probe::Pressure { name, .. } | Probe::SurfaceElevation { name, .. } => name,
         }
     }
 }
@@ -138,6 +142,21 @@ pub struct Comparison {
     pub name: Option<String>,
     /// Draw the dataset as a line (a computed curve) rather than markers.
     pub line_style: bool,
+    pub line: Line,
+}
+
+/// The frequency of a series column's free oscillation against theory
+/// (`compare_frequency`): over the reported times from `from` on, the
+/// measured frequency over `theory_hz`, minus one, and the damping.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrequencyCheck {
+    pub column: String,
+    /// The quantity the error entry names, e.g. "first_mode_frequency".
+    pub quantity: String,
+    pub from: f64,
+    pub theory_hz: f64,
+    /// Where the theory comes from, for the error entry's `reference`.
+    pub reference: String,
     pub line: Line,
 }
 
@@ -227,6 +246,7 @@ pub struct Scene {
     pub run: RunControl,
     pub probes: Vec<Probe>,
     pub comparisons: Vec<Comparison>,
+    pub frequency_checks: Vec<FrequencyCheck>,
     pub health: HealthLimits,
     /// Displace each fluid particle from its lattice site by a uniform
     /// random offset of up to this fraction of dx in x and y (fraction,
@@ -763,6 +783,29 @@ impl Scene {
             .hint(hint));
         }
         let columns = self.series_columns();
+        for c in &self.frequency_checks {
+            if !columns.contains(&c.column) {
+                return Err(err(
+                    c.line,
+                    format!(
+                        "compare_frequency(): the run has no series column \"{}\" (it has: {})",
+                        c.column,
+                        columns.join(", ")
+                    ),
+                )
+                .hint("add the probe that writes it, e.g. surface_elevation(\"eta_left\", x)"));
+            }
+            if !(self.run.time_origin..self.run.t_end).contains(&c.from) {
+                return Err(err(
+                    c.line,
+                    format!(
+                        "compare_frequency(): `from` = {} s is not within the run",
+                        c.from
+                    ),
+                )
+                .hint("give a time between the start and t_end"));
+            }
+        }
         for c in &self.comparisons {
             if !columns.contains(&c.quantity) {
                 return Err(err(
@@ -786,6 +829,19 @@ impl Scene {
                     format!("the series already has a column \"{name}\""),
                 )
                 .hint("give this probe another name, or drop the second one"));
+            }
+            if let Probe::SurfaceElevation { x, .. } = p {
+                let inside = self
+                    .tank
+                    .as_ref()
+                    .is_some_and(|t| (t.x0..=t.x0 + t.width).contains(x));
+                if !inside {
+                    return Err(err(
+                        at(lines.probes.get(i).copied()),
+                        format!("surface_elevation(): x = {x} m is not over a tank's floor"),
+                    )
+                    .hint("the probe reads the depth of water above the floor: add tank(...) and give an x inside it"));
+                }
             }
             if *p == Probe::PenetrationDepth && self.bodies.is_empty() {
                 return Err(err(

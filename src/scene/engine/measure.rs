@@ -55,6 +55,65 @@ pub(super) fn pressure_probe(engine: &mut Engine, b: &Shared, name: &'static str
     );
 }
 
+/// `surface_elevation(name, x)`.
+pub(super) fn surface_elevation(engine: &mut Engine, b: &Shared, name: &'static str) {
+    let s = b.clone();
+    engine.register_fn(
+        name,
+        move |ctx: NativeCallContext, name: Dynamic, x: Dynamic| -> RhaiResult<()> {
+            let name = text(&ctx, &name, "surface_elevation", "name")?;
+            let x = num(&ctx, &x, "surface_elevation", "x")?;
+            with(&s, |b| {
+                b.probes.push(Probe::SurfaceElevation { name, x });
+                b.lines.probes.push(line_of(&ctx));
+            });
+            Ok(())
+        },
+    );
+}
+
+/// The keys `compare_frequency(#{...})` takes.
+const FREQUENCY_KEYS: [&str; 5] = ["column", "quantity", "from", "theory_hz", "reference"];
+
+/// `compare_frequency(#{ column, from, theory_hz, quantity, reference })`.
+pub(super) fn compare_frequency(engine: &mut Engine, b: &Shared, name: &'static str) {
+    let s = b.clone();
+    engine.register_fn(
+        name,
+        move |ctx: NativeCallContext, spec: rhai::Map| -> RhaiResult<()> {
+            let f = "compare_frequency";
+            check_keys(&ctx, f, &spec, &FREQUENCY_KEYS)?;
+            let need = |key: &str| {
+                spec.get(key).ok_or_else(|| {
+                    fail::<()>(&ctx, format!("{f}(): the key `{key}` is missing{HINT}e.g. compare_frequency(#{{ column: \"eta_left\", from: 2.4, theory_hz: 0.846 }})")).unwrap_err()
+                })
+            };
+            let column = text(&ctx, need("column")?, f, "column")?;
+            let from = num(&ctx, need("from")?, f, "from")?;
+            let theory_hz = super::args::positive(&ctx, need("theory_hz")?, f, "theory_hz")?;
+            let quantity = match spec.get("quantity") {
+                Some(v) => text(&ctx, v, f, "quantity")?,
+                None => "first_mode_frequency".into(),
+            };
+            let reference = match spec.get("reference") {
+                Some(v) => text(&ctx, v, f, "reference")?,
+                None => "linear theory".into(),
+            };
+            with(&s, |b| {
+                b.frequency_checks.push(crate::scene::FrequencyCheck {
+                    column,
+                    quantity,
+                    from,
+                    theory_hz,
+                    reference,
+                    line: line_of(&ctx),
+                })
+            });
+            Ok(())
+        },
+    );
+}
+
 /// `compare(spec)`, reference files read from the script's folder.
 pub(super) fn compare(engine: &mut Engine, b: &Shared, name: &'static str) {
     let s = b.clone();
