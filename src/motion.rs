@@ -21,6 +21,9 @@
 use rhai::{Engine, FnPtr, AST};
 use std::sync::Arc;
 
+/// How many times over the run `Path::check` evaluates a path.
+pub const CHECKS: usize = 200;
+
 /// Step of the central differences (s).
 pub const DELTA: f64 = 1.0e-5;
 
@@ -199,11 +202,17 @@ impl Path {
         Ok([s(&self.x)?, s(&self.y)?])
     }
 
-    /// Checks every function at the start time: a number, and a
-    /// displacement of zero (the path starts at the initial pose).
-    pub fn check(&self, t0: f64) -> Result<(), String> {
+    /// Checks every function: a number at the start time t0 and at
+    /// `CHECKS` times evenly spread to `t_end`, and a displacement of zero
+    /// at t0 (the path starts at the initial pose). A function that fails
+    /// between those times stops the run when it does.
+    pub fn check(&self, t0: f64, t_end: f64) -> Result<(), String> {
         for (name, g) in [("x", &self.x), ("y", &self.y), ("angle", &self.angle)] {
             let Some(g) = g else { continue };
+            for i in 1..=CHECKS {
+                let t = t0 + (t_end - t0) * i as f64 / CHECKS as f64;
+                g.state(t).map_err(|e| format!("`{name}`: {e}"))?;
+            }
             let s = g.state(t0).map_err(|e| format!("`{name}`: {e}"))?;
             if let Some(d) = s.displacement {
                 if d.abs() > 1e-12 {

@@ -83,6 +83,7 @@ fn attach_paths(b: &mut Builder, ast: rhai::AST, path: &Path) -> Result<(), Inpu
         ast,
     });
     let t0 = b.time_origin;
+    let t_end = b.t_end.unwrap_or(t0);
     let refuse = |line: Line, what: &str, e: String| {
         InputError::new(path, format!("{what}: {e}"))
             .line(line)
@@ -99,12 +100,12 @@ fn attach_paths(b: &mut Builder, ast: rhai::AST, path: &Path) -> Result<(), Inpu
             );
         }
         p.attach(&script);
-        p.check(t0).map_err(|e| refuse(*line, "tank_motion()", e))?;
+        p.check(t0, t_end).map_err(|e| refuse(*line, "tank_motion()", e))?;
     }
     for s in &mut b.bodies {
         let Some(p) = &mut s.path else { continue };
         p.attach(&script);
-        p.check(t0)
+        p.check(t0, t_end)
             .map_err(|e| refuse(s.line, "body(): its motion", e))?;
         let [x, y] = p
             .translation(t0)
