@@ -1,5 +1,6 @@
-//! Prescribed motion: a path given in the scene as functions of time, for
-//! a body (`body(#{ motion: #{...} })`) or for the tank (`tank_motion`).
+//! Prescribed motion (docs/method.md §4.2): a path given in the scene as
+//! functions of time, for a body (`body(#{ motion: #{...} })`) or for the
+//! tank (`tank_motion`).
 //!
 //! Each degree of freedom (x, y, angle) is given either as its
 //! displacement from the initial pose (`x`, `y`, `angle`, m or rad) or as

@@ -100,7 +100,8 @@ fn attach_paths(b: &mut Builder, ast: rhai::AST, path: &Path) -> Result<(), Inpu
             );
         }
         p.attach(&script);
-        p.check(t0, t_end).map_err(|e| refuse(*line, "tank_motion()", e))?;
+        p.check(t0, t_end)
+            .map_err(|e| refuse(*line, "tank_motion()", e))?;
     }
     for s in &mut b.bodies {
         let Some(p) = &mut s.path else { continue };
