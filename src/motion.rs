@@ -38,10 +38,14 @@ pub struct Script {
 #[derive(Clone)]
 pub enum Function {
     Constant(f64),
-    /// A script function; its engine is attached once the script has run.
+    /// A script function; its engine is attached once the script has run,
+    /// and its values at the times `Path::check` tries are kept: they stand
+    /// for the function in `Debug` and `==` (a restart's fingerprint), since
+    /// a closure's name differs from process to process.
     Script {
         f: FnPtr,
         script: Option<Arc<Script>>,
+        samples: Vec<f64>,
     },
 }
 
@@ -49,7 +53,7 @@ impl std::fmt::Debug for Function {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Function::Constant(c) => write!(f, "{c}"),
-            Function::Script { f: p, .. } => write!(f, "{}", p.fn_name()),
+            Function::Script { samples, .. } => write!(f, "function of t {samples:?}"),
         }
     }
 }
@@ -58,9 +62,7 @@ impl PartialEq for Function {
     fn eq(&self, other: &Self) -> bool {
         match (self, other) {
             (Function::Constant(a), Function::Constant(b)) => a == b,
-            (Function::Script { f: a, .. }, Function::Script { f: b, .. }) => {
-                a.fn_name() == b.fn_name()
-            }
+            (Function::Script { samples: a, .. }, Function::Script { samples: b, .. }) => a == b,
             _ => false,
         }
     }
@@ -71,7 +73,7 @@ impl Function {
     pub fn at(&self, t: f64) -> Result<f64, String> {
         match self {
             Function::Constant(c) => Ok(*c),
-            Function::Script { f, script } => {
+            Function::Script { f, script, .. } => {
                 let Some(s) = script else {
                     return Err("the path function was called before the script ran".into());
                 };
@@ -96,6 +98,12 @@ impl Function {
     fn attach(&mut self, s: &Arc<Script>) {
         if let Function::Script { script, .. } = self {
             *script = Some(s.clone());
+        }
+    }
+
+    fn keep(&mut self, value: f64) {
+        if let Function::Script { samples, .. } = self {
+            samples.push(value);
         }
     }
 }
@@ -158,8 +166,12 @@ impl Given {
     }
 
     fn attach(&mut self, s: &Arc<Script>) {
+        self.function().attach(s);
+    }
+
+    fn function(&mut self) -> &mut Function {
         match self {
-            Given::Displacement(f) | Given::Velocity(f) => f.attach(s),
+            Given::Displacement(f) | Given::Velocity(f) => f,
         }
     }
 }
@@ -207,12 +219,18 @@ impl Path {
     /// `CHECKS` times evenly spread to `t_end`, and a displacement of zero
     /// at t0 (the path starts at the initial pose). A function that fails
     /// between those times stops the run when it does.
-    pub fn check(&self, t0: f64, t_end: f64) -> Result<(), String> {
-        for (name, g) in [("x", &self.x), ("y", &self.y), ("angle", &self.angle)] {
+    pub fn check(&mut self, t0: f64, t_end: f64) -> Result<(), String> {
+        for (name, g) in [
+            ("x", &mut self.x),
+            ("y", &mut self.y),
+            ("angle", &mut self.angle),
+        ] {
             let Some(g) = g else { continue };
             for i in 1..=CHECKS {
                 let t = t0 + (t_end - t0) * i as f64 / CHECKS as f64;
                 g.state(t).map_err(|e| format!("`{name}`: {e}"))?;
+                let v = g.function().at(t).map_err(|e| format!("`{name}`: {e}"))?;
+                g.function().keep(v);
             }
             let s = g.state(t0).map_err(|e| format!("`{name}`: {e}"))?;
             if let Some(d) = s.displacement {

@@ -173,3 +173,46 @@ fn bad_paths_are_refused_at_their_line() {
         assert!(e.to_string().contains(words), "{line}: {e}");
     }
 }
+
+/// A shaken tank is the same on one and two threads, and a run resumed
+/// from a checkpoint taken while the tank moves writes the same series as
+/// the whole run (the frame's gravity is restored from the time).
+#[test]
+fn a_shaken_tank_is_thread_blind_and_restarts_bit_for_bit() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scene = common::scenario("sloshing.rhai");
+    let run = |out: &Path, extra: &[&str]| {
+        let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_splashdown"));
+        cmd.arg("run")
+            .arg(&scene)
+            .args(["--quiet", "--out"])
+            .arg(out);
+        cmd.args([
+            "--set",
+            "dx=0.1",
+            "--set",
+            "t_end=1.5",
+            "--set",
+            "vtk_every=10.0",
+        ]);
+        let status = cmd.args(extra).status().unwrap();
+        assert!(status.success(), "{extra:?}");
+    };
+    let (one, two) = (tmp.path().join("one"), tmp.path().join("two"));
+    run(&one, &["--threads", "1"]);
+    run(&two, &["--threads", "2", "--checkpoint-every", "0.5"]);
+    let series = |d: &Path| std::fs::read(d.join("series.csv")).unwrap();
+    assert_eq!(series(&one), series(&two), "1 and 2 threads differ");
+    // Keep only the checkpoint at 0.5 s (mid-shake) and resume from it.
+    let mut cps: Vec<_> = std::fs::read_dir(two.join("checkpoints"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    cps.sort();
+    assert!(cps.len() >= 2, "{cps:?}");
+    for c in &cps[1..] {
+        std::fs::remove_file(c).unwrap();
+    }
+    run(&two, &["--resume", two.to_str().unwrap()]);
+    assert_eq!(series(&one), series(&two), "the resumed run differs");
+}

@@ -795,15 +795,17 @@ impl Scene {
                 )
                 .hint("add the probe that writes it, e.g. surface_elevation(\"eta_left\", x)"));
             }
-            if !(self.run.time_origin..self.run.t_end).contains(&c.from) {
+            // After t_end is allowed (a run shortened by --set t_end has no
+            // free oscillation to measure, and no entry), before the start not.
+            if c.from < self.run.time_origin {
                 return Err(err(
                     c.line,
                     format!(
-                        "compare_frequency(): `from` = {} s is not within the run",
+                        "compare_frequency(): `from` = {} s is before the start of the run",
                         c.from
                     ),
                 )
-                .hint("give a time between the start and t_end"));
+                .hint("give a time after the start"));
             }
         }
         for c in &self.comparisons {

@@ -12,7 +12,11 @@ const EXAMPLE: &str = "e.g. motion: #{ x: |t| 0.01 * sin(2.0 * t) } (displacemen
 fn function(ctx: &NativeCallContext, func: &str, key: &str, v: &Dynamic) -> RhaiResult<Function> {
     if v.is_fnptr() {
         let f: FnPtr = v.clone().cast();
-        return Ok(Function::Script { f, script: None });
+        return Ok(Function::Script {
+            f,
+            script: None,
+            samples: Vec::new(),
+        });
     }
     if let Ok(x) = v.as_float() {
         return Ok(Function::Constant(x));
