@@ -167,6 +167,63 @@ impl Shape {
         }
     }
 
+    /// The point of the outline nearest to the body-frame point `p`: its
+    /// arc length `s` (m) from the outline's first point along the outline
+    /// as `outline` lists it (a circle from (R, 0) counter-clockwise,
+    /// exactly; a rectangle from its corner (-w/2, -h/2) counter-clockwise;
+    /// a polygon from its first body-frame vertex counter-clockwise), the
+    /// point, and its distance from `p`. Of equally near points, the one
+    /// on the earliest side.
+    pub fn surface_point(&self, p: &Vector) -> (f64, Vector, f64) {
+        if let Shape::Circle { radius } = *self {
+            let r = p.norm();
+            let phi = p.y.atan2(p.x).rem_euclid(2.0 * PI);
+            let (sin, cos) = phi.sin_cos();
+            return (
+                radius * phi,
+                Vector::new(radius * cos, radius * sin),
+                (radius - r).abs(),
+            );
+        }
+        let outline = self.outline();
+        let mut best = (
+            0.0,
+            outline.first().copied().unwrap_or_default(),
+            f64::INFINITY,
+        );
+        let mut along = 0.0;
+        for pair in outline.windows(2) {
+            let (a, b) = (pair[0], pair[1]);
+            let e = b - a;
+            let len = e.norm();
+            let f = if len > 0.0 {
+                ((p - a).dot(&e) / (len * len)).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let q = a + e * f;
+            let d = (p - q).norm();
+            if d < best.2 {
+                best = (along + f * len, q, d);
+            }
+            along += len;
+        }
+        best
+    }
+
+    /// The length of the outline (m): 2 pi R for a circle, the polyline's
+    /// for the others.
+    pub fn perimeter(&self) -> f64 {
+        match *self {
+            Shape::Circle { radius } => 2.0 * PI * radius,
+            _ => self
+                .outline()
+                .windows(2)
+                .map(|w| (w[1] - w[0]).norm())
+                .sum(),
+        }
+    }
+
     /// The outline in the body frame, as a closed polyline.
     pub fn outline(&self) -> Vec<Vector> {
         match *self {

@@ -168,3 +168,89 @@ fn a_light_body_floats_at_its_archimedes_draft() {
         "draft {settled_draft} m, Archimedes {draft} m (surface {surface} m)"
     );
 }
+
+/// The slamming outputs of a fixed, submerged square (Adami boundary, so
+/// the surface pressure is the wall pressure extrapolated from the fluid):
+/// `body1_pressure_t<time>.csv` holds the 36 particles of the outermost
+/// layer ordered by arc length, and at the start, in hydrostatic water,
+/// each one's pressure is rho0 g times its depth (the particle lies dx/2
+/// inside the outline) within 1 % of the pressure at the body's bottom.
+/// (Later the water still rings from the release, so only the start is
+/// held to hydrostatics.) The summary's peak vertical force, taken over
+/// every step, is at least every output row's `body_fy`, and equals the row
+/// at its time when that time is an output instant.
+#[test]
+fn the_surface_pressure_and_the_peak_force_of_a_submerged_body() {
+    let dir = tempfile::tempdir().unwrap();
+    let (dx, depth, rho0, g) = (0.01, 0.3, 1000.0, 9.81);
+    let source = r#"
+        spacing(0.01);
+        boundary("adami");
+        viscosity(1.0e-3);
+        gravity(0.0, -9.81);
+        sound_speed(25.0);
+        tank(0.4, 0.4);
+        fluid_block(0.0, 0.0, 0.4, 0.3);
+        body(#{ shape: "rectangle", width: 0.1, height: 0.1, x: 0.2, y: 0.15,
+                density: 1000.0, translation: "fixed", rotation: "fixed" });
+        run_until(0.1);
+        output_every(0.01);
+        snapshots([0.0, 0.1]);
+        "#;
+    let scene = scene_from(source, dir.path());
+    let out = common::run_in(&scene, dir.path());
+    assert!(out.healthy, "{:?}", out.summary.reason);
+    for t in ["0.0000", "0.1000"] {
+        let name = format!("body1_pressure_t{t}");
+        assert!(out.summary.outputs.contains(&format!("{name}.csv")));
+        assert!(dir.path().join(format!("{name}.png")).is_file());
+        let (cols, rows) = series::read(&dir.path().join(format!("{name}.csv"))).unwrap();
+        assert_eq!(cols, ["s", "x", "y", "p", "id"]);
+        assert_eq!(rows.len(), 36, "the outer ring of a 10 x 10 square");
+        assert!(rows.windows(2).all(|w| w[0][0] < w[1][0]), "s increases");
+        assert!(
+            rows[0][0] > 0.0 && rows[35][0] < 0.4,
+            "s within the perimeter"
+        );
+        if t != "0.0000" {
+            continue;
+        }
+        let mut worst: f64 = 0.0;
+        for r in &rows {
+            let (x, y, p) = (r[1], r[2], r[3]);
+            // The particle's height: dx/2 above the bottom face, below the
+            // top face, level with its point on a side.
+            let y_particle = if (y - 0.1).abs() < 1e-9 {
+                y + 0.5 * dx
+            } else if (y - 0.2).abs() < 1e-9 {
+                y - 0.5 * dx
+            } else {
+                assert!((x - 0.15).abs() < 1e-9 || (x - 0.25).abs() < 1e-9);
+                y
+            };
+            worst = worst.max((p - rho0 * g * (depth - y_particle)).abs());
+        }
+        let p_bottom = rho0 * g * (depth - 0.1);
+        eprintln!("largest departure from hydrostatics {worst:.1} Pa of {p_bottom:.0} Pa");
+        assert!(worst < 0.01 * p_bottom, "{worst} Pa");
+    }
+
+    let peaks = &out.summary.bodies;
+    assert_eq!(peaks.len(), 1);
+    let peak = &peaks[0];
+    assert_eq!((peak.body, peak.column.as_str()), (1, "body_fy"));
+    let data = series::read(&dir.path().join("series.csv")).unwrap();
+    let (t, fy) = (column(&data, "t"), column(&data, "body_fy"));
+    let row_max = fy.iter().cloned().fold(f64::MIN, f64::max);
+    eprintln!(
+        "peak F_y {} N/m at t = {} s; largest output row {row_max} N/m",
+        peak.peak_vertical_force, peak.t
+    );
+    assert!(peak.peak_vertical_force >= row_max);
+    assert!((0.0..=0.1 + 1e-12).contains(&peak.t));
+    if let Some(i) = t.iter().position(|&ti| ti == peak.t) {
+        assert_eq!(fy[i], peak.peak_vertical_force);
+    }
+    // The water rings: the peak is well above the buoyancy rho0 g A.
+    assert!(peak.peak_vertical_force > rho0 * g * 0.01);
+}

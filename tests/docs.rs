@@ -233,6 +233,8 @@ fn the_worked_example_writes_what_the_page_says() {
         "snapshot_t0.1010.png",
         "snapshot_t0.1300.csv",
         "snapshot_t0.1300.png",
+        "body1_pressure_t0.1010.csv",
+        "body1_pressure_t0.1010.png",
         "frames.pvd",
         "frames/frame_0000.vtu",
         "frames/frame_0001.vtu",

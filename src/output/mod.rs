@@ -6,4 +6,5 @@ pub mod run_summary;
 pub mod series;
 pub mod snapshot;
 pub mod summary;
+pub mod surface;
 pub mod vtk;

@@ -1,7 +1,7 @@
 //! The summary of a run (`summary.json`), built from the scene and the
 //! simulation's state when the run ends.
 
-use crate::output::summary::{Counts, ErrorEntry, Provenance, Summary, TimeSplit};
+use crate::output::summary::{BodyPeak, Counts, ErrorEntry, Provenance, Summary, TimeSplit};
 use crate::scene::Scene;
 use crate::simulation::Simulation;
 use std::time::Duration;
@@ -18,6 +18,9 @@ pub struct Ending {
     pub output_time: Duration,
     pub max_density_deviation: f64,
     pub checkpoints_written: u64,
+    /// Per body, its largest vertical force (N/m) and the reported time
+    /// (s) it came at, over every step.
+    pub peak_fy: Vec<(f64, f64)>,
     pub resumed_from: Option<String>,
     /// Every file written, in order.
     pub outputs: Vec<String>,
@@ -43,6 +46,18 @@ pub fn finished(scene: &Scene, sim: &Simulation, end: Ending) -> Summary {
         particle_steps_per_second: sim.particles.len() as f64 * sim.steps as f64
             / wall_seconds.max(1e-9),
         errors: end.errors,
+        bodies: end
+            .peak_fy
+            .iter()
+            .enumerate()
+            .map(|(k, &(f, t))| BodyPeak {
+                body: k + 1,
+                column: crate::scene::body_column(k, "fy"),
+                peak_vertical_force: f,
+                unit: "N/m".into(),
+                t,
+            })
+            .collect(),
         t_final: scene.run.time_origin + sim.t,
         dt_first: sim.dt_first,
         dt_min: sim.dt_min,
@@ -91,6 +106,7 @@ pub fn blank(scene: &Scene) -> Summary {
             .collect(),
         params: scene.params.to_json(),
         errors: Vec::new(),
+        bodies: Vec::new(),
         t_final: scene.run.time_origin,
         threads: rayon::current_num_threads(),
         kernel: scene.kernel.name().into(),

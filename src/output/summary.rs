@@ -36,6 +36,21 @@ pub struct ErrorEntry {
     pub damping_ratio: Option<f64>,
 }
 
+/// The peak vertical force on one body over a run.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct BodyPeak {
+    /// The body's number (1 for the first, as in `body<k>_pressure_*`).
+    pub body: usize,
+    /// Its `series.csv` column of the vertical force.
+    pub column: String,
+    /// The largest vertical force F_y (N/m) over the initial state and
+    /// every step (not only the output instants), and the reported time
+    /// (s) of the step that gave it.
+    pub peak_vertical_force: f64,
+    pub unit: String,
+    pub t: f64,
+}
+
 /// Wall seconds per part of the step.
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct TimeSplit {
@@ -101,6 +116,9 @@ pub struct Summary {
     pub terms: Vec<String>,
     pub params: serde_json::Value,
     pub errors: Vec<ErrorEntry>,
+    /// Per body, its peak vertical force (absent in scenes without bodies).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<BodyPeak>,
     /// Reported time at the end of the run (s).
     pub t_final: f64,
     pub threads: usize,

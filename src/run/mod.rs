@@ -120,7 +120,11 @@ fn run_in(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
         if s.next_snapshot < snaps {
             target = target.min(w.snapshots[s.next_snapshot as usize]);
         }
-        if let Err(unstable) = sim.step(target - sim.t) {
+        let stepped = sim.step(target - sim.t);
+        // Every step's force, for the peak in the summary (a slam's peak
+        // may last fewer steps than lie between output instants).
+        w.schedule.track_peaks(&sim, scene.run.time_origin);
+        if let Err(unstable) = stepped {
             // The state it stopped in, for the diagnosis.
             w.record(&sim)?;
             w.snapshot(&sim)?;
@@ -192,6 +196,7 @@ fn run_in(scene: &Scene, opts: &RunOptions) -> Result<Outcome, Error> {
             output_time,
             max_density_deviation: max_dev,
             checkpoints_written: w.schedule.checkpoints,
+            peak_fy: w.schedule.peak_fy.clone(),
             resumed_from,
             outputs,
         },

@@ -86,6 +86,7 @@ pub(super) fn fresh<'a>(
         checkpoint_every: every,
     };
     w.record(&sim)?;
+    w.schedule.track_peaks(&sim, scene.run.time_origin);
     Ok(Start::Ready(Box::new(sim), w, None))
 }
 

@@ -4,7 +4,7 @@
 use super::restart::fingerprint;
 use crate::checkpoint::{self, Decoder, Encoder};
 use crate::error::Error;
-use crate::output::{series::SeriesWriter, snapshot, vtk};
+use crate::output::{series::SeriesWriter, snapshot, surface, vtk};
 use crate::probe;
 use crate::scene::Scene;
 use crate::simulation::Simulation;
@@ -34,6 +34,9 @@ pub(super) struct Schedule {
     /// Wall time of the sessions before this one (a resumed run).
     pub(super) wall_before: Duration,
     pub(super) checkpoints: u64,
+    /// For each body, the largest vertical force (N/m) over the initial
+    /// state and every step since, and the reported time (s) it came at.
+    pub(super) peak_fy: Vec<(f64, f64)>,
 }
 
 impl Schedule {
@@ -61,6 +64,23 @@ impl Schedule {
         e.u64(self.output_time.as_nanos() as u64);
         e.u64((self.wall_before + wall).as_nanos() as u64);
         e.u64(self.checkpoints);
+        e.u64(self.peak_fy.len() as u64);
+        for (f, t) in &self.peak_fy {
+            e.f64(*f);
+            e.f64(*t);
+        }
+    }
+
+    /// Takes the force on each body of the current state into the peaks
+    /// (a non-finite force never counts).
+    pub(super) fn track_peaks(&mut self, sim: &Simulation, time_origin: f64) {
+        self.peak_fy
+            .resize(sim.bodies.len(), (f64::NEG_INFINITY, f64::NAN));
+        for (peak, b) in self.peak_fy.iter_mut().zip(&sim.bodies) {
+            if b.force.y > peak.0 {
+                *peak = (b.force.y, time_origin + sim.t);
+            }
+        }
     }
 
     pub(super) fn restore(d: &mut Decoder) -> Result<Schedule, String> {
@@ -81,6 +101,9 @@ impl Schedule {
         s.output_time = Duration::from_nanos(d.u64()?);
         s.wall_before = Duration::from_nanos(d.u64()?);
         s.checkpoints = d.u64()?;
+        for _ in 0..d.u64()? {
+            s.peak_fy.push((d.f64()?, d.f64()?));
+        }
         Ok(s)
     }
 }
@@ -120,6 +143,9 @@ impl Writer<'_> {
     pub(super) fn snapshot(&mut self, sim: &Simulation) -> Result<(), Error> {
         let t0 = Instant::now();
         for p in snapshot::write(self.dir, self.scene, sim)? {
+            self.schedule.outputs.push(file_name(&p));
+        }
+        for p in surface::write(self.dir, self.scene, sim)? {
             self.schedule.outputs.push(file_name(&p));
         }
         self.schedule.output_time += t0.elapsed();

@@ -373,6 +373,16 @@ fn number_text(x: f64) -> String {
     }
 }
 
+/// The `series.csv` column of quantity `q` of body `i` (from 0):
+/// `body_<q>` for the first, `body<i+1>_<q>` for the others.
+pub fn body_column(i: usize, q: &str) -> String {
+    if i == 0 {
+        format!("body_{q}")
+    } else {
+        format!("body{}_{q}", i + 1)
+    }
+}
+
 impl Scene {
     /// dx, h, the kernel support and the neighbour skin, computed once.
     pub fn resolution(&self) -> crate::kernel::Resolution {
@@ -490,13 +500,8 @@ impl Scene {
         .map(|s| s.to_string())
         .collect();
         for i in 0..self.bodies.len() {
-            let prefix = if i == 0 {
-                "body".to_string()
-            } else {
-                format!("body{}", i + 1)
-            };
             for q in ["x", "y", "vx", "vy", "omega", "fx", "fy"] {
-                cols.push(format!("{prefix}_{q}"));
+                cols.push(body_column(i, q));
             }
         }
         cols.extend(self.probes.iter().map(|p| p.column().to_string()));
