@@ -199,6 +199,14 @@ fn ctrl_c_stops_with_130_and_a_checkpoint_and_the_run_resumes() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert_same_file(&whole.join("series.csv"), &series);
+    // The peak vertical force over every step, carried across the stop.
+    let bodies = |dir: &Path| {
+        let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v["bodies"].clone()
+    };
+    assert!(bodies(&whole)[0]["peak_vertical_force"].is_f64());
+    assert_eq!(bodies(&whole), bodies(&cut));
 }
 
 /// Set by the in-process test's watcher when enough checkpoints exist.
