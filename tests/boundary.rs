@@ -19,6 +19,19 @@ fn extra(model: &str) -> &'static str {
     }
 }
 
+/// Water at dx = 1 cm, c = 25 m/s, with the walls and bodies of `model`:
+/// the opening of the scenes of the box and the submerged cylinder.
+fn still_water(model: &str) -> String {
+    format!(
+        r#"spacing(0.01);
+        density(1000.0);
+        viscosity(1.0e-3);
+        gravity(0.0, -9.81);
+        sound_speed(25.0);
+        boundary("{model}");"#
+    )
+}
+
 /// Mean of `v` over the rows where `t >= from`.
 fn late_mean(t: &[f64], v: &[f64], from: f64) -> f64 {
     let late: Vec<f64> = t
@@ -96,12 +109,7 @@ fn a_box_released_at_its_draft_stays_there() {
         let scene = scene_from(
             &format!(
                 r#"
-                spacing(0.01);
-                density(1000.0);
-                viscosity(1.0e-3);
-                gravity(0.0, -9.81);
-                sound_speed(25.0);
-                boundary("{model}");
+                {}
                 {}
                 tank(0.8, 0.5);
                 fluid_block(0.0, 0.0, 0.8, 0.3);
@@ -110,6 +118,7 @@ fn a_box_released_at_its_draft_stays_there() {
                 run_until(1.0);
                 output_every(0.01);
                 "#,
+                still_water(model),
                 extra(model)
             ),
             dir.path(),
@@ -142,20 +151,16 @@ fn a_submerged_cylinder_feels_archimedes_buoyancy() {
         let scene = scene_from(
             &format!(
                 r#"
-                spacing(0.01);
-                density(1000.0);
-                viscosity(1.0e-3);
-                gravity(0.0, -9.81);
-                sound_speed(25.0);
+                {}
                 density_diffusion("fourtakas", 0.1);
-                boundary("{model}");
                 tank(0.4, 0.4);
                 fluid_block(0.0, 0.0, 0.4, 0.3);
                 body(#{{ shape: "circle", radius: {r}, x: 0.2, y: 0.15, density: 1000.0,
                         translation: "fixed", rotation: "fixed" }});
                 run_until(0.6);
                 output_every(0.01);
-                "#
+                "#,
+                still_water(model)
             ),
             dir.path(),
         );

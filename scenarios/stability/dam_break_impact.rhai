@@ -28,7 +28,7 @@ probe("front");
 
 max_density_deviation(0.1);
 max_energy_drift(0.01);
-max_wall_penetration(param("pen", 0.25) * dx);
+max_wall_penetration(0.25 * dx);
 
 variant(#{ name: "dbc", set: #{ boundary: "dbc" } });
 variant(#{ name: "adami", set: #{ boundary: "adami" } });
