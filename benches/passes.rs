@@ -20,8 +20,13 @@
 //!   submerged cylinder's particles (the scene with `body = true`).
 //!
 //! A LANS step runs `filter_lans` and a LANS momentum pass where an NS step
-//! runs `momentum_ns`. Throughput is in particles per second (one element =
-//! one particle through the pass). The scene is the still-water block of
+//! runs `momentum_ns`. Throughput of a neighbour pass (continuity, filter,
+//! momentum, boundary) is in pair evaluations per second: one element = one
+//! entry of the neighbour list the pass walks (self pair and skin
+//! included; for the boundary passes, the entries of the wall particles),
+//! so the distance to the cores' arithmetic limit is visible. Throughput of
+//! `eos`, `integrate` and `body_reduction` is in particles per second (one
+//! element = one particle through the pass). The scene is the still-water block of
 //! `benches/common`, with velocities at rest: the passes have no
 //! data-dependent branch, so their cost does not depend on the values.
 //!
@@ -44,11 +49,14 @@ fn passes(c: &mut Criterion) {
         let (mut ps, list, mut pl) = setup_with(target, "gaussian", &[]);
         report("passes", &ps, &list, pl.support());
         let n = ps.len();
-        group.throughput(Throughput::Elements(n as u64));
+        let per_particle = Throughput::Elements(n as u64);
+        let per_pair = Throughput::Elements(list.pairs() as u64);
         let id = |name: &str| BenchmarkId::new(name, n);
+        group.throughput(per_pair.clone());
         group.bench_function(id("continuity_ns"), |b| {
             b.iter(|| pl.continuity(&mut ps, black_box(&list)))
         });
+        group.throughput(per_particle.clone());
         group.bench_function(id("eos"), |b| b.iter(|| pl.eos_pass(black_box(&mut ps))));
         group.bench_function(id("integrate"), |b| {
             b.iter(|| {
@@ -62,6 +70,7 @@ fn passes(c: &mut Criterion) {
         });
         let (mut ps, list, mut pl) =
             setup_with(target, "gaussian", &[("density_diffusion", "fourtakas")]);
+        group.throughput(per_pair.clone());
         group.bench_function(id("continuity_delta_sph"), |b| {
             b.iter(|| pl.continuity(&mut ps, black_box(&list)))
         });
@@ -102,6 +111,11 @@ fn passes(c: &mut Criterion) {
         for (name, set) in boundary_cases {
             let (mut ps, list, mut pl) = setup_with(target, "gaussian", set);
             pl.eos_pass(&mut ps);
+            let wall_pairs: usize = (0..ps.len())
+                .filter(|&a| ps.kind[a] == splashdown::particles::Kind::Wall)
+                .map(|a| list.of(a).len())
+                .sum();
+            group.throughput(Throughput::Elements(wall_pairs as u64));
             group.bench_function(id(name), |b| {
                 b.iter(|| {
                     pl.boundary_pass(&mut ps, black_box(&list));
@@ -109,6 +123,7 @@ fn passes(c: &mut Criterion) {
                 })
             });
         }
+        group.throughput(per_particle.clone());
         let scene = common::scene(target, "gaussian", &[("body", "true")]);
         let mut sim = splashdown::simulation::Simulation::new(&scene).expect("body scene");
         group.bench_function(id("body_reduction"), |b| {

@@ -4,6 +4,7 @@
 //! gradient used by every pair term is grad_a W_ab = (r_ab / r_ab) dW/dr
 //! (docs/method.md §1, notation).
 
+use crate::lanes::{Path, LANES};
 use std::f64::consts::PI;
 
 /// A radial smoothing kernel of smoothing length `h`.
@@ -29,6 +30,25 @@ pub trait Kernel: Copy + Send + Sync {
     fn w_sq(&self, r2: f64) -> f64 {
         self.w(r2.sqrt())
     }
+    /// `grad_factor_sq` of `LANES` values on the instruction path `P`
+    /// (overridden where the path's vector arithmetic pays).
+    #[inline(always)]
+    fn grad_factor_lanes<P: Path>(&self, r2: &[f64; LANES]) -> [f64; LANES] {
+        let mut g = [0.0; LANES];
+        for j in 0..LANES {
+            g[j] = self.grad_factor_sq(r2[j]);
+        }
+        g
+    }
+    /// `w_sq` of `LANES` values on the instruction path `P`.
+    #[inline(always)]
+    fn w_lanes<P: Path>(&self, r2: &[f64; LANES]) -> [f64; LANES] {
+        let mut w = [0.0; LANES];
+        for j in 0..LANES {
+            w[j] = self.w_sq(r2[j]);
+        }
+        w
+    }
 }
 
 /// e^x, inlined and branch-free, for the Gaussian in the hot loops (a call
@@ -44,9 +64,7 @@ pub trait Kernel: Copy + Send + Sync {
 /// leaves k in the low bits of the sum: no conversion to an integer type.
 #[inline(always)]
 pub fn exp(x: f64) -> f64 {
-    const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52
-    const LN2_HI: f64 = 6.931_471_803_691_238e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    use exp_constants::*;
     let x = x.clamp(-700.0, 700.0);
     let t = x * std::f64::consts::LOG2_E + SHIFT;
     let k = t - SHIFT;
@@ -56,13 +74,8 @@ pub fn exp(x: f64) -> f64 {
     let r2 = r * r;
     let r4 = r2 * r2;
     let r8 = r4 * r4;
-    let q0 = 1.0 + r;
-    let q1 = 1.0 / 2.0 + r * (1.0 / 6.0);
-    let q2 = 1.0 / 24.0 + r * (1.0 / 120.0);
-    let q3 = 1.0 / 720.0 + r * (1.0 / 5_040.0);
-    let q4 = 1.0 / 40_320.0 + r * (1.0 / 362_880.0);
-    let q5 = 1.0 / 3_628_800.0 + r * (1.0 / 39_916_800.0);
-    let q6 = 1.0 / 479_001_600.0 + r * (1.0 / 6_227_020_800.0);
+    let q = |i: usize| TAYLOR[2 * i] + r * TAYLOR[2 * i + 1];
+    let (q0, q1, q2, q3, q4, q5, q6) = (q(0), q(1), q(2), q(3), q(4), q(5), q(6));
     let s0 = q0 + q1 * r2;
     let s1 = q2 + q3 * r2;
     let s2 = q4 + q5 * r2;
@@ -73,6 +86,32 @@ pub fn exp(x: f64) -> f64 {
     let k_bits = t.to_bits().wrapping_sub(SHIFT.to_bits());
     let scale = f64::from_bits(k_bits.wrapping_add(1023) << 52);
     p * scale
+}
+
+/// The constants of `exp` (shared with its vector copy, `lanes::Avx2Fma`).
+pub mod exp_constants {
+    /// 1.5 * 2^52: adding it rounds to an integer, kept in the low bits.
+    pub const SHIFT: f64 = 6_755_399_441_055_744.0;
+    /// ln 2 in two parts, the first with trailing zero bits.
+    pub const LN2_HI: f64 = 6.931_471_803_691_238e-1;
+    pub const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    /// 1/n! for n = 0..13, the Taylor coefficients of e^r.
+    pub const TAYLOR: [f64; 14] = [
+        1.0,
+        1.0,
+        1.0 / 2.0,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5_040.0,
+        1.0 / 40_320.0,
+        1.0 / 362_880.0,
+        1.0 / 3_628_800.0,
+        1.0 / 39_916_800.0,
+        1.0 / 479_001_600.0,
+        1.0 / 6_227_020_800.0,
+    ];
 }
 
 /// The seed's Gaussian kernel (docs/method.md eq. 14), cut at 3h:
@@ -94,6 +133,23 @@ impl Gaussian {
             inv_h2: 1.0 / (h * h),
             norm: 1.0 / (PI * h * h),
         }
+    }
+}
+
+impl Gaussian {
+    /// 1 inside the cut (r < 3h), 0 beyond (a multiplier, not a branch).
+    #[inline(always)]
+    fn inside(&self, r2: f64) -> f64 {
+        (r2 < Self::CUTOFF * Self::CUTOFF * self.h * self.h) as i32 as f64
+    }
+    /// exp(-r^2 / h^2) of `LANES` values.
+    #[inline(always)]
+    fn exp_lanes<P: Path>(&self, r2: &[f64; LANES]) -> [f64; LANES] {
+        let mut x = [0.0; LANES];
+        for j in 0..LANES {
+            x[j] = -r2[j] * self.inv_h2;
+        }
+        P::exp(x)
     }
 }
 
@@ -126,6 +182,24 @@ impl Kernel for Gaussian {
     fn w_sq(&self, r2: f64) -> f64 {
         let inside = (r2 < Self::CUTOFF * Self::CUTOFF * self.h * self.h) as i32 as f64;
         inside * self.norm * exp(-r2 * self.inv_h2)
+    }
+    #[inline(always)]
+    fn grad_factor_lanes<P: Path>(&self, r2: &[f64; LANES]) -> [f64; LANES] {
+        let e = self.exp_lanes::<P>(r2);
+        let mut g = [0.0; LANES];
+        for j in 0..LANES {
+            g[j] = self.inside(r2[j]) * (-2.0 * self.inv_h2) * self.norm * e[j];
+        }
+        g
+    }
+    #[inline(always)]
+    fn w_lanes<P: Path>(&self, r2: &[f64; LANES]) -> [f64; LANES] {
+        let e = self.exp_lanes::<P>(r2);
+        let mut w = [0.0; LANES];
+        for j in 0..LANES {
+            w[j] = self.inside(r2[j]) * self.norm * e[j];
+        }
+        w
     }
     fn support(&self) -> f64 {
         Self::CUTOFF * self.h

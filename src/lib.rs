@@ -40,6 +40,7 @@ pub mod harness;
 pub mod health;
 pub mod integrator;
 pub mod kernel;
+pub mod lanes;
 pub mod model;
 pub mod motion;
 pub mod neighbours;

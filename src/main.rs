@@ -21,6 +21,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// The instructions the passes run on: "auto" (AVX2 where the CPU has
+    /// it, else portable), "avx2" or "portable". Both give the same bits;
+    /// summary.json `provenance.passes_path` and `check` say which ran.
+    #[arg(long, global = true, value_name = "PATH", default_value = "auto")]
+    isa: String,
 }
 
 /// `splashdown sweep merge DIR... --out DIR` (read before the main
@@ -271,6 +276,10 @@ fn main() -> ExitCode {
         return merge(Merge::parse_from(rest));
     }
     let cli = Cli::parse();
+    if let Err(e) = splashdown::lanes::Isa::choose(&cli.isa) {
+        eprintln!("error: --isa {}: {e}", cli.isa);
+        return ExitCode::from(2);
+    }
     match cli.command {
         Command::Check { scene, set } => match load(&scene, &set) {
             Ok(s) => {

@@ -18,6 +18,7 @@
 //! (`benches/step.rs` shows the cost per particle flat from 10k to 640k).
 
 use crate::dim::Vector;
+use crate::lanes::LANES;
 use std::ops::Range;
 
 /// The cell grid of one neighbour rebuild.
@@ -313,6 +314,45 @@ impl Neighbours {
         }
     }
 
+    /// As `for_each`, for a sum split in `LANES` partial sums: the
+    /// neighbours are taken `LANES` at a time, `g` (a kernel value or
+    /// gradient factor of r^2, `Kernel::grad_factor_lanes`) computed for
+    /// the group at once, and `f(j, b, r_ab, r2, g)` called for the
+    /// group's j-th neighbour with lane j; the last group, of fewer than
+    /// `LANES`, goes to lanes 0, 1, ... in order. A caller that keeps one
+    /// partial sum per lane and adds them in lane order (`lanes::total`)
+    /// gets a sum whose lanes are independent, so the compiler can keep
+    /// them in one vector register; it differs from `for_each_with`'s
+    /// sequential sum by round-off only, and does not depend on the
+    /// thread count.
+    #[inline(always)]
+    pub fn for_each_lanes(
+        &self,
+        a: usize,
+        pos: &[Vector],
+        g: impl Fn(&[f64; LANES]) -> [f64; LANES],
+        mut f: impl FnMut(usize, usize, Vector, f64, f64),
+    ) {
+        let xa = pos[a];
+        let list = self.of(a);
+        for c in list.chunks(LANES) {
+            // The group's geometry and kernel as one array per coordinate
+            // (the lanes of one vector register each); a short last group
+            // is padded with r^2 = 0, whose kernel values go unused.
+            let (mut rx, mut ry, mut r2) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            for (j, &b) in c.iter().enumerate() {
+                let xb = pos[b as usize];
+                rx[j] = xa.x - xb.x;
+                ry[j] = xa.y - xb.y;
+                r2[j] = rx[j] * rx[j] + ry[j] * ry[j];
+            }
+            let gv = g(&r2);
+            for (j, &b) in c.iter().enumerate() {
+                f(j, b as usize, Vector::new(rx[j], ry[j]), r2[j], gv[j]);
+            }
+        }
+    }
+
     /// As `for_each`, with `g(r2)` (a kernel value or gradient factor)
     /// computed for four neighbours at a time before `f(b, r_ab, r2, g)`
     /// sees them, so that the kernel's arithmetic runs on independent
@@ -327,7 +367,6 @@ impl Neighbours {
         g: impl Fn(f64) -> f64,
         mut f: impl FnMut(usize, Vector, f64, f64),
     ) {
-        const LANES: usize = 4;
         let xa = pos[a];
         let (chunks, rest) = self.of(a).as_chunks::<LANES>();
         for c in chunks {

@@ -28,6 +28,7 @@
 use crate::boundary;
 use crate::dim::Vector;
 use crate::kernel::{CubicSpline, Gaussian, Kernel, KernelKind, WendlandC2};
+use crate::lanes::{self, Isa, Path, LANES};
 use crate::model::Model;
 use crate::neighbours::Neighbours;
 use crate::particles::{Kind, Particles};
@@ -115,6 +116,8 @@ pub struct Pipeline {
     vel_seen: Vec<Vector>,
     /// The boundary pass's output (scratch).
     extrapolated: Vec<Option<boundary::Extrapolated>>,
+    /// The instructions the passes run on (`crate::lanes`).
+    pub isa: Isa,
 }
 
 impl Pipeline {
@@ -141,6 +144,7 @@ impl Pipeline {
             body_motion: Vec::new(),
             vel_seen: Vec::new(),
             extrapolated: Vec::new(),
+            isa: Isa::chosen(),
         }
     }
 
@@ -187,7 +191,7 @@ impl Pipeline {
             if reads_volume(&terms) {
                 self.refresh_volume(ps);
             }
-            with_kernel!(self, k => continuity(&k, terms, self, ps, nb))
+            crate::with_path!(self.isa, P => with_kernel!(self, k => continuity::<P, _, _>(&k, terms, self, ps, nb)))
         })
     }
 
@@ -204,7 +208,7 @@ impl Pipeline {
         corr.resize(ps.len(), Vector::zeros());
         let scheme = self.scheme;
         filter_terms!(scheme, |terms| {
-            with_kernel!(self, k => filter(&k, terms, self, ps, nb, &mut ubar, &mut corr))
+            crate::with_path!(self.isa, P => with_kernel!(self, k => filter::<P, _, _>(&k, terms, self, ps, nb, &mut ubar, &mut corr)))
         });
         self.ubar = ubar;
         self.state.drift_correction = corr;
@@ -222,7 +226,7 @@ impl Pipeline {
         }
         let scheme = self.scheme;
         momentum_terms!(scheme, |terms| {
-            with_kernel!(self, k => momentum(&k, terms, self, ps, nb))
+            crate::with_path!(self.isa, P => with_kernel!(self, k => momentum::<P, _, _>(&k, terms, self, ps, nb)))
         })
     }
 
@@ -345,7 +349,7 @@ fn own(f: &Fields, p_rho2: f64, a: usize) -> Own {
 /// with the terms of the scheme: eq. 6 and, if the model has it,
 /// delta-SPH (`physics::diffusion`). The self pair contributes nothing
 /// (u_aa = 0, rho_a - rho_a = 0) and is not skipped.
-fn continuity<K: Kernel, T: PairTerm<f64>>(
+fn continuity<P: Path, K: Kernel, T: PairTerm<f64>>(
     k: &K,
     terms: T,
     pl: &Pipeline,
@@ -358,31 +362,48 @@ fn continuity<K: Kernel, T: PairTerm<f64>>(
         .enumerate()
         .with_min_len(CHUNK)
         .for_each(|(a, drho)| {
-            let own = own(&f, 0.0, a);
-            let mut sum = 0.0;
-            let mut s = T::Sum::default();
-            nb.for_each_with(
-                a,
-                f.pos,
+            *drho = P::run(
                 #[inline(always)]
-                |r2| k.grad_factor_sq(r2),
-                #[inline(always)]
-                |b, r_ab, r2, g| {
-                    let p = Pair {
-                        b,
-                        r_ab,
-                        r2,
-                        u_ab: own.u - f.vel[b],
-                        grad: r_ab * g,
-                        w: 0.0,
-                    };
-                    terms.pair(&f, &own, &p, &mut sum, &mut s);
-                },
-            );
-            terms.finish(&f, &own, &mut sum, s);
-            *drho = sum;
+                || density_rate_of::<P, _, _>(k, &terms, &f, nb, a),
+            )
         });
     ps.drho = drho;
+}
+
+/// d rho_a / dt: the continuity pass for one particle, its neighbours
+/// summed `LANES` at a time (`Neighbours::for_each_lanes`).
+#[inline(always)]
+fn density_rate_of<P: Path, K: Kernel, T: PairTerm<f64>>(
+    k: &K,
+    terms: &T,
+    f: &Fields,
+    nb: &Neighbours,
+    a: usize,
+) -> f64 {
+    let own = own(f, 0.0, a);
+    let mut sum = [0.0; LANES];
+    let mut s = [T::Sum::default(); LANES];
+    nb.for_each_lanes(
+        a,
+        f.pos,
+        #[inline(always)]
+        |r2| k.grad_factor_lanes::<P>(r2),
+        #[inline(always)]
+        |j, b, r_ab, r2, g| {
+            let p = Pair {
+                b,
+                r_ab,
+                r2,
+                u_ab: own.u - f.vel[b],
+                grad: r_ab * g,
+                w: 0.0,
+            };
+            terms.pair(f, &own, &p, &mut sum[j], &mut s[j]);
+        },
+    );
+    let mut sum = lanes::total(sum);
+    terms.finish(f, &own, &mut sum, lanes::total(s));
+    sum
 }
 
 /// The filter pass, for every particle a (walls at rest and body
@@ -391,7 +412,7 @@ fn continuity<K: Kernel, T: PairTerm<f64>>(
 ///   xsph_a = epsilon sum_b m_b / rho_bar_ab (u_b - u_a) W_ab       [XSPH]
 /// and the drift correction (ubar_a - u_a if particles move with ubar)
 /// + xsph_a. The self pair is included (W_aa > 0).
-fn filter<K: Kernel, T: PairTerm<Filtered>>(
+fn filter<P: Path, K: Kernel, T: PairTerm<Filtered>>(
     k: &K,
     terms: T,
     pl: &Pipeline,
@@ -406,31 +427,48 @@ fn filter<K: Kernel, T: PairTerm<Filtered>>(
         .enumerate()
         .with_min_len(CHUNK)
         .for_each(|(a, (ubar_a, corr_a))| {
-            let own = own(&f, 0.0, a);
-            let mut q = Filtered::default();
-            let mut s = T::Sum::default();
-            nb.for_each_with(
-                a,
-                f.pos,
+            let q = P::run(
                 #[inline(always)]
-                |r2| k.w_sq(r2),
-                #[inline(always)]
-                |b, r_ab, r2, w| {
-                    let p = Pair {
-                        b,
-                        r_ab,
-                        r2,
-                        u_ab: Vector::zeros(),
-                        grad: Vector::zeros(),
-                        w,
-                    };
-                    terms.pair(&f, &own, &p, &mut q, &mut s);
-                },
+                || filtered_of::<P, _, _>(k, &terms, &f, nb, a),
             );
-            terms.finish(&f, &own, &mut q, s);
             *ubar_a = q.ubar;
             *corr_a = q.correction;
         });
+}
+
+/// The filter pass for one particle, its neighbours summed `LANES` at a time.
+#[inline(always)]
+fn filtered_of<P: Path, K: Kernel, T: PairTerm<Filtered>>(
+    k: &K,
+    terms: &T,
+    f: &Fields,
+    nb: &Neighbours,
+    a: usize,
+) -> Filtered {
+    let own = own(f, 0.0, a);
+    let mut q = [Filtered::default(); LANES];
+    let mut s = [T::Sum::default(); LANES];
+    nb.for_each_lanes(
+        a,
+        f.pos,
+        #[inline(always)]
+        |r2| k.w_lanes::<P>(r2),
+        #[inline(always)]
+        |j, b, r_ab, r2, w| {
+            let p = Pair {
+                b,
+                r_ab,
+                r2,
+                u_ab: Vector::zeros(),
+                grad: Vector::zeros(),
+                w,
+            };
+            terms.pair(f, &own, &p, &mut q[j], &mut s[j]);
+        },
+    );
+    let mut q = lanes::total(q);
+    terms.finish(f, &own, &mut q, lanes::total(s));
+    q
 }
 
 /// The momentum pass (docs/method.md eq. 7), for every fluid and body particle a:
@@ -444,7 +482,7 @@ fn filter<K: Kernel, T: PairTerm<Filtered>>(
 /// §4, summed into the body's force. Particles the boundary model holds
 /// fixed (walls) get no acceleration (left 0). The self pair contributes
 /// nothing (grad W = 0 at r = 0) and is not skipped.
-fn momentum<K: Kernel, T: PairTerm<Vector>>(
+fn momentum<P: Path, K: Kernel, T: PairTerm<Vector>>(
     k: &K,
     terms: T,
     pl: &Pipeline,
@@ -457,38 +495,55 @@ fn momentum<K: Kernel, T: PairTerm<Vector>>(
         .enumerate()
         .with_min_len(CHUNK)
         .for_each(|(a, acc)| {
-            if boundary::is_fixed(f.kind[a]) {
-                *acc = Vector::zeros();
-                return;
-            }
-            let own = own(&f, f.p_rho2[a], a);
-            let u_seen = f.vel_seen[a];
-            // A body particle feels only fluid and walls (docs/method.md §4).
-            let body_a = (f.kind[a] == Kind::Body) as i32 as f64;
-            let mut sum = Vector::zeros();
-            let mut s = T::Sum::default();
-            nb.for_each_with(
-                a,
-                f.pos,
-                #[inline(always)]
-                |r2| k.grad_factor_sq(r2),
-                #[inline(always)]
-                |b, r_ab, r2, g| {
-                    // Every term below carries grad W: zero for a body-body pair.
-                    let keep = 1.0 - body_a * ((f.kind[b] == Kind::Body) as i32 as f64);
-                    let p = Pair {
-                        b,
-                        r_ab,
-                        r2,
-                        u_ab: u_seen - f.vel_seen[b],
-                        grad: r_ab * (keep * g),
-                        w: 0.0,
-                    };
-                    terms.pair(&f, &own, &p, &mut sum, &mut s);
-                },
-            );
-            terms.finish(&f, &own, &mut sum, s);
-            *acc = sum;
+            *acc = if boundary::is_fixed(f.kind[a]) {
+                Vector::zeros()
+            } else {
+                P::run(
+                    #[inline(always)]
+                    || acceleration_of::<P, _, _>(k, &terms, &f, nb, a),
+                )
+            };
         });
     ps.acc = acc;
+}
+
+/// du_a/dt: the momentum pass for one fluid or body particle, its
+/// neighbours summed `LANES` at a time.
+#[inline(always)]
+fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
+    k: &K,
+    terms: &T,
+    f: &Fields,
+    nb: &Neighbours,
+    a: usize,
+) -> Vector {
+    let own = own(f, f.p_rho2[a], a);
+    let u_seen = f.vel_seen[a];
+    // A body particle feels only fluid and walls (docs/method.md §4).
+    let body_a = (f.kind[a] == Kind::Body) as i32 as f64;
+    let mut sum = [Vector::zeros(); LANES];
+    let mut s = [T::Sum::default(); LANES];
+    nb.for_each_lanes(
+        a,
+        f.pos,
+        #[inline(always)]
+        |r2| k.grad_factor_lanes::<P>(r2),
+        #[inline(always)]
+        |j, b, r_ab, r2, g| {
+            // Every term below carries grad W: zero for a body-body pair.
+            let keep = 1.0 - body_a * ((f.kind[b] == Kind::Body) as i32 as f64);
+            let p = Pair {
+                b,
+                r_ab,
+                r2,
+                u_ab: u_seen - f.vel_seen[b],
+                grad: r_ab * (keep * g),
+                w: 0.0,
+            };
+            terms.pair(f, &own, &p, &mut sum[j], &mut s[j]);
+        },
+    );
+    let mut sum = lanes::total(sum);
+    terms.finish(f, &own, &mut sum, lanes::total(s));
+    sum
 }

@@ -199,6 +199,7 @@ fn machine(s: &serde_json::Value) -> String {
         "cores",
         "threads",
         "instruction_set",
+        "passes_path",
         "scene_fingerprint",
         "rerun",
     ];

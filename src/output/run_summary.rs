@@ -150,6 +150,7 @@ fn provenance(scene: &Scene) -> Provenance {
         threads: rayon::current_num_threads(),
         cores: crate::workers::cores(),
         instruction_set: instruction_set(),
+        passes_path: crate::lanes::Isa::chosen().name().into(),
         rerun,
     }
 }

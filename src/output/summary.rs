@@ -91,6 +91,10 @@ pub struct Provenance {
     /// The CPU's vector instructions found at run time, and what the
     /// binary was compiled for, e.g. "x86_64: avx512f avx2 fma (built for sse2)".
     pub instruction_set: String,
+    /// The instructions the passes ran on: "avx2" or "portable"
+    /// (`--isa`, `crate::lanes`).
+    #[serde(default)]
+    pub passes_path: String,
     /// The command that reruns it.
     pub rerun: String,
 }

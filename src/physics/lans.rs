@@ -53,6 +53,18 @@ pub struct Filtered {
     pub correction: Vector,
 }
 
+impl crate::lanes::Partial for Filtered {
+    /// The sums of eq. 15 add; ubar and the correction are set after the
+    /// neighbour sum (`finish`), so they add zeros here.
+    #[inline(always)]
+    fn add(&mut self, other: &Self) {
+        self.sum += other.sum;
+        self.weight += other.weight;
+        self.ubar += other.ubar;
+        self.correction += other.correction;
+    }
+}
+
 /// The velocity filter of eq. 15, the first term of the filter pass
 /// (which LANS and XSPH both run). The self pair is included (W_aa > 0).
 #[derive(Clone, Copy, Debug)]

@@ -84,7 +84,7 @@ pub struct Pair {
 pub trait PairTerm<Q>: Copy + Send + Sync {
     /// What the term sums apart from Q over the neighbours (`()` if it adds
     /// straight into Q), for `finish` to combine.
-    type Sum: Copy + Default;
+    type Sum: crate::lanes::Partial;
     /// Whether the term reads V_b = m_b / rho_b (the pass refreshes it).
     const READS_VOLUME: bool = false;
     /// The names the term reports in `summary.json` `terms`.

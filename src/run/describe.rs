@@ -77,7 +77,11 @@ pub fn describe(scene: &Scene) -> String {
     for w in scene.warnings() {
         s += &format!("warning      {w}\n");
     }
-    s += &format!("passes       {}\n", pipeline.terms().join(", "));
+    s += &format!(
+        "passes       {} (on the {} path)\n",
+        pipeline.terms().join(", "),
+        pipeline.isa.name()
+    );
     s += &format!("series       {}\n", scene.series_columns().join(", "));
     for c in &scene.comparisons {
         s += &format!("reference    {} vs {}\n", c.quantity, c.file.display());
