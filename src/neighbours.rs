@@ -325,13 +325,17 @@ impl Neighbours {
     /// them in one vector register; it differs from `for_each_with`'s
     /// sequential sum by round-off only, and does not depend on the
     /// thread count.
+    ///
+    /// With `eta2` given, `f` also gets 1 / (r2 + eta2) as its last
+    /// argument, computed for the group at once (zero without).
     #[inline(always)]
     pub fn for_each_lanes(
         &self,
         a: usize,
         pos: &[Vector],
         g: impl Fn(&[f64; LANES]) -> [f64; LANES],
-        mut f: impl FnMut(usize, usize, Vector, f64, f64),
+        eta2: Option<f64>,
+        mut f: impl FnMut(usize, usize, Vector, f64, f64, f64),
     ) {
         let xa = pos[a];
         let list = self.of(a);
@@ -347,8 +351,21 @@ impl Neighbours {
                 r2[j] = rx[j] * rx[j] + ry[j] * ry[j];
             }
             let gv = g(&r2);
+            let mut inv = [0.0; LANES];
+            if let Some(eta2) = eta2 {
+                for j in 0..LANES {
+                    inv[j] = 1.0 / (r2[j] + eta2);
+                }
+            }
             for (j, &b) in c.iter().enumerate() {
-                f(j, b as usize, Vector::new(rx[j], ry[j]), r2[j], gv[j]);
+                f(
+                    j,
+                    b as usize,
+                    Vector::new(rx[j], ry[j]),
+                    r2[j],
+                    gv[j],
+                    inv[j],
+                );
             }
         }
     }

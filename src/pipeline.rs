@@ -99,8 +99,9 @@ pub struct Pipeline {
     /// before every read).
     p_rho2: Vec<f64>,
     /// V = m / rho per particle, written at the start of each pass whose
-    /// terms read V_b, so that the pair loops do not divide; the LANS
-    /// momentum sum reads the filter's (scratch).
+    /// terms read V_b (in the momentum pass, after the boundary pass has
+    /// set the walls' densities), so that the pair loops do not divide
+    /// (scratch).
     volume: Vec<f64>,
     /// The filtered velocity ubar (eq. 15) per particle, written by the
     /// filter pass (empty when it does not run; scratch, read by the
@@ -226,6 +227,9 @@ impl Pipeline {
         }
         let scheme = self.scheme;
         momentum_terms!(scheme, |terms| {
+            if reads_volume(&terms) {
+                self.refresh_volume(ps);
+            }
             crate::with_path!(self.isa, P => with_kernel!(self, k => momentum::<P, _, _>(&k, terms, self, ps, nb)))
         })
     }
@@ -338,6 +342,7 @@ fn own(f: &Fields, p_rho2: f64, a: usize) -> Own {
         a,
         u: f.vel[a],
         rho: f.rho[a],
+        inv_rho: 1.0 / f.rho[a],
         p_rho2,
         fluid: (f.kind[a] == Kind::Fluid) as i32 as f64,
     }
@@ -358,13 +363,14 @@ fn continuity<P: Path, K: Kernel, T: PairTerm<f64>>(
 ) {
     let mut drho = std::mem::take(&mut ps.drho);
     let f = pl.fields(ps);
+    let eta2 = crate::physics::eta2(pl.h);
     drho.par_iter_mut()
         .enumerate()
         .with_min_len(CHUNK)
         .for_each(|(a, drho)| {
             *drho = P::run(
                 #[inline(always)]
-                || density_rate_of::<P, _, _>(k, &terms, &f, nb, a),
+                || density_rate_of::<P, _, _>(k, &terms, &f, nb, eta2, a),
             )
         });
     ps.drho = drho;
@@ -378,6 +384,7 @@ fn density_rate_of<P: Path, K: Kernel, T: PairTerm<f64>>(
     terms: &T,
     f: &Fields,
     nb: &Neighbours,
+    eta2: f64,
     a: usize,
 ) -> f64 {
     let own = own(f, 0.0, a);
@@ -388,8 +395,9 @@ fn density_rate_of<P: Path, K: Kernel, T: PairTerm<f64>>(
         f.pos,
         #[inline(always)]
         |r2| k.grad_factor_lanes::<P>(r2),
+        T::READS_INV_R2.then_some(eta2),
         #[inline(always)]
-        |j, b, r_ab, r2, g| {
+        |j, b, r_ab, r2, g, inv_r2_eta2| {
             let p = Pair {
                 b,
                 r_ab,
@@ -397,6 +405,7 @@ fn density_rate_of<P: Path, K: Kernel, T: PairTerm<f64>>(
                 u_ab: own.u - f.vel[b],
                 grad: r_ab * g,
                 w: 0.0,
+                inv_r2_eta2,
             };
             terms.pair(f, &own, &p, &mut sum[j], &mut s[j]);
         },
@@ -422,6 +431,7 @@ fn filter<P: Path, K: Kernel, T: PairTerm<Filtered>>(
     corr: &mut [Vector],
 ) {
     let f = pl.fields(ps);
+    let eta2 = crate::physics::eta2(pl.h);
     ubar.par_iter_mut()
         .zip(corr.par_iter_mut())
         .enumerate()
@@ -429,7 +439,7 @@ fn filter<P: Path, K: Kernel, T: PairTerm<Filtered>>(
         .for_each(|(a, (ubar_a, corr_a))| {
             let q = P::run(
                 #[inline(always)]
-                || filtered_of::<P, _, _>(k, &terms, &f, nb, a),
+                || filtered_of::<P, _, _>(k, &terms, &f, nb, eta2, a),
             );
             *ubar_a = q.ubar;
             *corr_a = q.correction;
@@ -443,6 +453,7 @@ fn filtered_of<P: Path, K: Kernel, T: PairTerm<Filtered>>(
     terms: &T,
     f: &Fields,
     nb: &Neighbours,
+    eta2: f64,
     a: usize,
 ) -> Filtered {
     let own = own(f, 0.0, a);
@@ -453,8 +464,9 @@ fn filtered_of<P: Path, K: Kernel, T: PairTerm<Filtered>>(
         f.pos,
         #[inline(always)]
         |r2| k.w_lanes::<P>(r2),
+        T::READS_INV_R2.then_some(eta2),
         #[inline(always)]
-        |j, b, r_ab, r2, w| {
+        |j, b, r_ab, r2, w, inv_r2_eta2| {
             let p = Pair {
                 b,
                 r_ab,
@@ -462,6 +474,7 @@ fn filtered_of<P: Path, K: Kernel, T: PairTerm<Filtered>>(
                 u_ab: Vector::zeros(),
                 grad: Vector::zeros(),
                 w,
+                inv_r2_eta2,
             };
             terms.pair(f, &own, &p, &mut q[j], &mut s[j]);
         },
@@ -491,6 +504,7 @@ fn momentum<P: Path, K: Kernel, T: PairTerm<Vector>>(
 ) {
     let mut acc = std::mem::take(&mut ps.acc);
     let f = pl.fields(ps);
+    let eta2 = crate::physics::eta2(pl.h);
     acc.par_iter_mut()
         .enumerate()
         .with_min_len(CHUNK)
@@ -500,7 +514,7 @@ fn momentum<P: Path, K: Kernel, T: PairTerm<Vector>>(
             } else {
                 P::run(
                     #[inline(always)]
-                    || acceleration_of::<P, _, _>(k, &terms, &f, nb, a),
+                    || acceleration_of::<P, _, _>(k, &terms, &f, nb, eta2, a),
                 )
             };
         });
@@ -515,6 +529,7 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
     terms: &T,
     f: &Fields,
     nb: &Neighbours,
+    eta2: f64,
     a: usize,
 ) -> Vector {
     let own = own(f, f.p_rho2[a], a);
@@ -528,8 +543,9 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
         f.pos,
         #[inline(always)]
         |r2| k.grad_factor_lanes::<P>(r2),
+        T::READS_INV_R2.then_some(eta2),
         #[inline(always)]
-        |j, b, r_ab, r2, g| {
+        |j, b, r_ab, r2, g, inv_r2_eta2| {
             // Every term below carries grad W: zero for a body-body pair.
             let keep = 1.0 - body_a * ((f.kind[b] == Kind::Body) as i32 as f64);
             let p = Pair {
@@ -539,6 +555,7 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
                 u_ab: u_seen - f.vel_seen[b],
                 grad: r_ab * (keep * g),
                 w: 0.0,
+                inv_r2_eta2,
             };
             terms.pair(f, &own, &p, &mut sum[j], &mut s[j]);
         },

@@ -19,12 +19,11 @@ pub fn artificial_viscosity(
     rho_a: f64,
     rho_b: f64,
     r_ab: &Vector,
-    r2: f64,
-    eta2: f64,
+    inv_r2_eta2: f64,
     grad_w: &Vector,
     u_ab: &Vector,
 ) -> Vector {
-    let mu_ab = u_ab.dot(r_ab).min(0.0) / (r2 + eta2);
+    let mu_ab = u_ab.dot(r_ab).min(0.0) * inv_r2_eta2;
     let pi_ab = -alpha_c_h * mu_ab * 2.0 / (rho_a + rho_b);
     grad_w * (-m_b * pi_ab)
 }
@@ -34,21 +33,19 @@ pub fn artificial_viscosity(
 pub struct ArtificialViscosity {
     /// alpha c h.
     pub alpha_c_h: f64,
-    /// 0.01 h^2.
-    pub eta2: f64,
 }
 
 impl ArtificialViscosity {
     pub fn new(alpha: f64, c: f64, h: f64) -> Self {
         ArtificialViscosity {
             alpha_c_h: alpha * c * h,
-            eta2: 0.01 * h * h,
         }
     }
 }
 
 impl PairTerm<Vector> for ArtificialViscosity {
     type Sum = ();
+    const READS_INV_R2: bool = true;
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("artificial_viscosity");
     }
@@ -61,8 +58,7 @@ impl PairTerm<Vector> for ArtificialViscosity {
             a.rho,
             f.rho[b],
             &p.r_ab,
-            p.r2,
-            self.eta2,
+            p.inv_r2_eta2,
             &p.grad,
             &p.u_ab,
         );

@@ -15,7 +15,8 @@ use crate::model::DiffusionScheme;
 use crate::particles::Kind;
 
 /// The summand for one pair, without delta h c: `hydro` is rho0/c^2 for
-/// Fourtakas and 0 for Molteni, `g` gravity.
+/// Fourtakas and 0 for Molteni, `g` gravity, `inv_r2_eta2` the
+/// 1 / (r_ab^2 + eta^2) of psi_ab.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn density_diffusion(
@@ -25,12 +26,11 @@ pub fn density_diffusion(
     hydro: f64,
     g: &Vector,
     r_ab: &Vector,
-    r2: f64,
-    eta2: f64,
+    inv_r2_eta2: f64,
     grad_w: &Vector,
 ) -> f64 {
     let dynamic = (rho_a - rho_b) - hydro * g.dot(r_ab);
-    2.0 * v_b * dynamic * r_ab.dot(grad_w) / (r2 + eta2)
+    2.0 * v_b * dynamic * r_ab.dot(grad_w) * inv_r2_eta2
 }
 
 /// The delta-SPH term of the continuity pass, with its constants.
@@ -42,8 +42,6 @@ pub struct DensityDiffusion {
     /// rho0 / c^2 (Fourtakas) or 0 (Molteni).
     pub hydro: f64,
     pub g: Vector,
-    /// 0.01 h^2.
-    pub eta2: f64,
 }
 
 impl DensityDiffusion {
@@ -56,7 +54,6 @@ impl DensityDiffusion {
                 DiffusionScheme::Fourtakas => rho0 / (c * c),
             },
             g,
-            eta2: 0.01 * h * h,
         }
     }
 }
@@ -65,6 +62,7 @@ impl PairTerm<f64> for DensityDiffusion {
     /// sum_{b fluid} V_b psi_ab . grad_a W_ab.
     type Sum = f64;
     const READS_VOLUME: bool = true;
+    const READS_INV_R2: bool = true;
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push(match self.scheme {
             DiffusionScheme::Molteni => "density_diffusion_molteni",
@@ -83,8 +81,7 @@ impl PairTerm<f64> for DensityDiffusion {
                 self.hydro,
                 &self.g,
                 &p.r_ab,
-                p.r2,
-                self.eta2,
+                p.inv_r2_eta2,
                 &p.grad,
             );
     }

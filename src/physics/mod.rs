@@ -58,9 +58,18 @@ pub struct Own {
     pub a: usize,
     pub u: Vector,
     pub rho: f64,
+    /// 1 / rho_a.
+    pub inv_rho: f64,
     pub p_rho2: f64,
     /// 1 for a fluid particle, 0 otherwise (a multiplier, not a branch).
     pub fluid: f64,
+}
+
+/// eta^2 = 0.01 h^2: what keeps the 1 / r_ab^2 of the viscous and
+/// diffusive terms finite as r_ab -> 0 (docs/method.md eq. 7).
+#[inline(always)]
+pub fn eta2(h: f64) -> f64 {
+    0.01 * h * h
 }
 
 /// One neighbour pair (a, b) as a pass sees it.
@@ -77,6 +86,11 @@ pub struct Pair {
     pub grad: Vector,
     /// W_ab (the filter pass; zero in the others).
     pub w: f64,
+    /// 1 / (r_ab^2 + eta^2), eta^2 = 0.01 h^2 (`eta2`), where one of the
+    /// pass's terms reads it (`PairTerm::READS_INV_R2`; zero otherwise):
+    /// computed for a group of neighbours at once, so that no term
+    /// divides per pair.
+    pub inv_r2_eta2: f64,
 }
 
 /// A term of a pass that accumulates a `Q` per particle (the density rate
@@ -87,6 +101,8 @@ pub trait PairTerm<Q>: Copy + Send + Sync {
     type Sum: crate::lanes::Partial;
     /// Whether the term reads V_b = m_b / rho_b (the pass refreshes it).
     const READS_VOLUME: bool = false;
+    /// Whether the term reads `Pair::inv_r2_eta2` (the pass computes it).
+    const READS_INV_R2: bool = false;
     /// The names the term reports in `summary.json` `terms`.
     fn names(&self, out: &mut Vec<&'static str>);
     /// The pair's summand.
@@ -108,6 +124,7 @@ impl<Q> PairTerm<Q> for () {
 impl<Q, A: PairTerm<Q>, B: PairTerm<Q>> PairTerm<Q> for (A, B) {
     type Sum = (A::Sum, B::Sum);
     const READS_VOLUME: bool = A::READS_VOLUME || B::READS_VOLUME;
+    const READS_INV_R2: bool = A::READS_INV_R2 || B::READS_INV_R2;
     fn names(&self, out: &mut Vec<&'static str>) {
         self.0.names(out);
         self.1.names(out);

@@ -79,7 +79,7 @@ impl Scheme {
                 .map(|d| DensityDiffusion::new(d, h, rho0, c, g)),
             filter: model.filter_pass().then(|| Filter::new(model.lans)),
             xsph: model.xsph.map(|epsilon| Xsph { epsilon }),
-            viscosity: Viscosity::new(mu, h),
+            viscosity: Viscosity::new(mu),
             artificial_viscosity: model
                 .artificial_viscosity
                 .map(|alpha| ArtificialViscosity::new(alpha, c, h)),

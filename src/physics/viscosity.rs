@@ -6,23 +6,21 @@
 use super::{Fields, Own, Pair, PairTerm};
 use crate::dim::Vector;
 
-/// The viscous summand of eq. 7 for one pair:
-/// 2 mu m_b (r_ab . grad_a W_ab) / (rho_a rho_b (r_ab^2 + eta2)) u_ab,
-/// with eta2 = 0.01 h^2 keeping it finite as r_ab -> 0.
+/// The viscous summand of eq. 7 for one pair,
+/// 2 mu m_b (r_ab . grad_a W_ab) / (rho_a rho_b (r_ab^2 + eta^2)) u_ab,
+/// written with V_b = m_b / rho_b, 1 / rho_a and 1 / (r_ab^2 + eta^2),
+/// eta^2 = 0.01 h^2 keeping it finite as r_ab -> 0.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 pub fn viscosity(
     mu: f64,
-    m_b: f64,
-    rho_a: f64,
-    rho_b: f64,
+    v_b: f64,
+    inv_rho_a: f64,
     r_ab: &Vector,
-    r2: f64,
-    eta2: f64,
+    inv_r2_eta2: f64,
     grad_w: &Vector,
     u_ab: &Vector,
 ) -> Vector {
-    u_ab * (2.0 * mu * m_b * r_ab.dot(grad_w) / (rho_a * rho_b * (r2 + eta2)))
+    u_ab * (2.0 * mu * v_b * r_ab.dot(grad_w) * inv_r2_eta2 * inv_rho_a)
 }
 
 /// The viscous term, present when mu > 0.
@@ -30,30 +28,32 @@ pub fn viscosity(
 pub struct Viscosity {
     /// Dynamic viscosity mu (Pa s).
     pub mu: f64,
-    /// 0.01 h^2.
-    pub eta2: f64,
 }
 
 impl Viscosity {
-    /// The term for viscosity `mu` and smoothing length `h`; none if mu = 0.
-    pub fn new(mu: f64, h: f64) -> Option<Self> {
-        (mu > 0.0).then_some(Viscosity {
-            mu,
-            eta2: 0.01 * h * h,
-        })
+    /// The term for viscosity `mu`; none if mu = 0.
+    pub fn new(mu: f64) -> Option<Self> {
+        (mu > 0.0).then_some(Viscosity { mu })
     }
 }
 
 impl PairTerm<Vector> for Viscosity {
     type Sum = ();
+    const READS_VOLUME: bool = true;
+    const READS_INV_R2: bool = true;
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("viscosity");
     }
     #[inline(always)]
     fn pair(&self, f: &Fields, a: &Own, p: &Pair, acc: &mut Vector, _s: &mut ()) {
-        let b = p.b;
         *acc += viscosity(
-            self.mu, f.mass[b], a.rho, f.rho[b], &p.r_ab, p.r2, self.eta2, &p.grad, &p.u_ab,
+            self.mu,
+            f.volume[p.b],
+            a.inv_rho,
+            &p.r_ab,
+            p.inv_r2_eta2,
+            &p.grad,
+            &p.u_ab,
         );
     }
 }
