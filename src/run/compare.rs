@@ -23,6 +23,7 @@ pub(super) fn compare(
     let column = |q: &str| series.column(q);
     let mut errors = comparison_errors(scene, &column)?;
     errors.extend(super::frequency::check(scene, &column, dir, outputs)?);
+    errors.extend(super::wave_height::check(scene, &column, dir, outputs)?);
     let label = format!("{} (this run, {})", scene.name, scene.model.label());
     outputs.extend(comparison_plots(scene, &[(label, &column)], dir)?);
     Ok(errors)

@@ -30,7 +30,9 @@ pub struct Oscillation {
     pub decay: f64,
 }
 
-fn up_crossings(points: &[(f64, f64)], m: f64) -> Vec<(usize, f64)> {
+/// The upward crossings of the level m: (index of the sample before,
+/// linearly interpolated time).
+pub(super) fn up_crossings(points: &[(f64, f64)], m: f64) -> Vec<(usize, f64)> {
     points
         .windows(2)
         .enumerate()
@@ -154,19 +156,31 @@ pub(super) fn check(
                 point_labels: Vec::new(),
             });
         }
-        let name = format!("compare_{}.png", c.column);
-        plot::line_plot(
-            &dir.join(&name),
-            &format!("{}: {} against {}", scene.name, c.column, c.reference),
-            "t (s)",
-            &c.column,
-            &curves,
-            false,
-        )
-        .map_err(|e| Error::Output(e.to_string()))?;
-        outputs.push(name);
+        outputs.push(column_plot(scene, &c.column, &c.reference, &curves, dir)?);
     }
     Ok(errors)
+}
+
+/// `compare_<column>.png` in `dir`: a series column against a theory
+/// (`compare_frequency`, `compare_wave_height`). Returns the file's name.
+pub(super) fn column_plot(
+    scene: &Scene,
+    column: &str,
+    reference: &str,
+    curves: &[plot::Curve],
+    dir: &Path,
+) -> Result<String, Error> {
+    let name = format!("compare_{column}.png");
+    plot::line_plot(
+        &dir.join(&name),
+        &format!("{}: {column} against {reference}", scene.name),
+        "t (s)",
+        column,
+        curves,
+        false,
+    )
+    .map_err(|e| Error::Output(e.to_string()))?;
+    Ok(name)
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@ mod compare;
 mod describe;
 mod frequency;
 mod restart;
+mod wave_height;
 mod writer;
 
 pub use compare::{comparison_errors, comparison_plots, Columns};

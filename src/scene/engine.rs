@@ -64,6 +64,7 @@ struct Builder {
     probes: Vec<Probe>,
     comparisons: Vec<Comparison>,
     frequency_checks: Vec<super::FrequencyCheck>,
+    wave_height_checks: Vec<super::WaveHeightCheck>,
     health: HealthLimits,
     jitter: Option<(f64, u64)>,
     sweep: Option<Sweep>,
@@ -102,7 +103,7 @@ use Forms::{Own, Positive};
 
 /// Every function of the scene language, and how it is registered: the
 /// one list of them (for registration, suggestions and docs).
-const TABLE: [(&str, Forms); 40] = [
+const TABLE: [(&str, Forms); 41] = [
     ("param", Own(param::param)),
     (
         "spacing",
@@ -193,6 +194,7 @@ const TABLE: [(&str, Forms); 40] = [
     ("surface_elevation", Own(measure::surface_elevation)),
     ("compare", Own(measure::compare)),
     ("compare_frequency", Own(measure::compare_frequency)),
+    ("compare_wave_height", Own(measure::compare_wave_height)),
     (
         "max_density_deviation",
         Positive {
@@ -228,8 +230,8 @@ const TABLE: [(&str, Forms); 40] = [
 
 /// Every function the scene language registers (for suggestions and docs):
 /// the names of `TABLE`, in its order.
-pub const FUNCTIONS: [&str; 40] = {
-    let mut names = [""; 40];
+pub const FUNCTIONS: [&str; 41] = {
+    let mut names = [""; 41];
     let mut i = 0;
     while i < TABLE.len() {
         names[i] = TABLE[i].0;

@@ -166,6 +166,22 @@ pub struct FrequencyCheck {
     pub line: Line,
 }
 
+/// The mean wave height of a series column against a theoretical height
+/// (`compare_wave_height`): over the reported times from `from` to `to`,
+/// the mean zero-up-crossing height over `theory_m`, minus one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WaveHeightCheck {
+    pub column: String,
+    /// The quantity the error entry names, e.g. "wave_height".
+    pub quantity: String,
+    pub from: f64,
+    pub to: f64,
+    pub theory_m: f64,
+    /// Where the theory comes from, for the error entry's `reference`.
+    pub reference: String,
+    pub line: Line,
+}
+
 /// Run control: the reported time axis, the end and the output cadence.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunControl {
@@ -253,6 +269,7 @@ pub struct Scene {
     pub probes: Vec<Probe>,
     pub comparisons: Vec<Comparison>,
     pub frequency_checks: Vec<FrequencyCheck>,
+    pub wave_height_checks: Vec<WaveHeightCheck>,
     pub health: HealthLimits,
     /// Displace each fluid particle from its lattice site by a uniform
     /// random offset of up to this fraction of dx in x and y (fraction,

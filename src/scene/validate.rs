@@ -296,27 +296,33 @@ impl Scene {
             .hint(hint));
         }
         let columns = self.series_columns();
-        for c in &self.frequency_checks {
-            if !columns.contains(&c.column) {
+        // The checks of a series against theory: (function, column, from, line).
+        let theory_checks = self
+            .frequency_checks
+            .iter()
+            .map(|c| ("compare_frequency", &c.column, c.from, c.line))
+            .chain(
+                self.wave_height_checks
+                    .iter()
+                    .map(|c| ("compare_wave_height", &c.column, c.from, c.line)),
+            );
+        for (f, column, from, line) in theory_checks {
+            if !columns.contains(column) {
                 return Err(err(
-                    c.line,
+                    line,
                     format!(
-                        "compare_frequency(): the run has no series column \"{}\" (it has: {})",
-                        c.column,
+                        "{f}(): the run has no series column \"{column}\" (it has: {})",
                         columns.join(", ")
                     ),
                 )
                 .hint("add the probe that writes it, e.g. surface_elevation(\"eta_left\", x)"));
             }
-            // After t_end is allowed (a run shortened by --set t_end has no
-            // free oscillation to measure, and no entry), before the start not.
-            if c.from < self.run.time_origin {
+            // After t_end is allowed (a run shortened by --set t_end has
+            // nothing to measure there, and no entry), before the start not.
+            if from < self.run.time_origin {
                 return Err(err(
-                    c.line,
-                    format!(
-                        "compare_frequency(): `from` = {} s is before the start of the run",
-                        c.from
-                    ),
+                    line,
+                    format!("{f}(): `from` = {from} s is before the start of the run"),
                 )
                 .hint("give a time after the start"));
             }

@@ -1,5 +1,6 @@
-//! What a run measures: `probe`, `pressure_probe`, and `compare` against
-//! reference data.
+//! What a run measures: `probe`, `pressure_probe`, `surface_elevation`,
+//! and `compare`, `compare_frequency` and `compare_wave_height` against
+//! reference data and theory.
 
 use super::args::{check_keys, choice, fail, line_of, num, text, RhaiResult, HINT};
 use super::{with, Shared};
@@ -105,6 +106,54 @@ pub(super) fn compare_frequency(engine: &mut Engine, b: &Shared, name: &'static 
                     quantity,
                     from,
                     theory_hz,
+                    reference,
+                    line: line_of(&ctx),
+                })
+            });
+            Ok(())
+        },
+    );
+}
+
+/// The keys `compare_wave_height(#{...})` takes.
+const WAVE_HEIGHT_KEYS: [&str; 6] = ["column", "quantity", "from", "to", "theory_m", "reference"];
+
+/// `compare_wave_height(#{ column, from, to, theory_m, quantity, reference })`.
+pub(super) fn compare_wave_height(engine: &mut Engine, b: &Shared, name: &'static str) {
+    let s = b.clone();
+    engine.register_fn(
+        name,
+        move |ctx: NativeCallContext, spec: rhai::Map| -> RhaiResult<()> {
+            let f = "compare_wave_height";
+            check_keys(&ctx, f, &spec, &WAVE_HEIGHT_KEYS)?;
+            let need = |key: &str| {
+                spec.get(key).ok_or_else(|| {
+                    fail::<()>(&ctx, format!("{f}(): the key `{key}` is missing{HINT}e.g. compare_wave_height(#{{ column: \"eta_probe\", from: 3.0, to: 7.0, theory_m: 0.03 }})")).unwrap_err()
+                })
+            };
+            let column = text(&ctx, need("column")?, f, "column")?;
+            let from = num(&ctx, need("from")?, f, "from")?;
+            let to = num(&ctx, need("to")?, f, "to")?;
+            if to <= from {
+                return fail(
+                    &ctx,
+                    format!("{f}(): the window from {from} s to {to} s is empty{HINT}give `to` after `from`, at least a wave period later"),
+                );
+            }
+            let theory_m = super::args::positive(&ctx, need("theory_m")?, f, "theory_m")?;
+            let optional = |key: &str, default: &str| -> RhaiResult<String> {
+                spec.get(key)
+                    .map_or(Ok(default.into()), |v| text(&ctx, v, f, key))
+            };
+            let quantity = optional("quantity", "wave_height")?;
+            let reference = optional("reference", "linear theory")?;
+            with(&s, |b| {
+                b.wave_height_checks.push(crate::scene::WaveHeightCheck {
+                    column,
+                    quantity,
+                    from,
+                    to,
+                    theory_m,
                     reference,
                     line: line_of(&ctx),
                 })

@@ -232,6 +232,7 @@ fn finish(b: Builder, path: &Path) -> Result<Scene, InputError> {
         probes: b.probes,
         comparisons: b.comparisons,
         frequency_checks: b.frequency_checks,
+        wave_height_checks: b.wave_height_checks,
         health: b.health,
         model: b.model,
         boundary: b.boundary.unwrap_or(crate::boundary::Model::Dbc),
