@@ -30,8 +30,14 @@
 //     clear for the part of the train ahead of its group front.
 //   So 4.9 s, 4.2 periods: three whole waves between zero up-crossings
 //   whatever their phase (3.6 periods, with l = 3.6 m, held only two).
+//   Measured (dx = 0.04 m, adami): against the same run in a 7 m flume
+//   the probe's series departs beyond the run-to-run noise (about 1 mm)
+//   after t = 6.1 s, so the reflection's forerunners come some 1 s ahead
+//   of the group-velocity estimate; the three waves counted end at the
+//   up-crossing at 5.84 s, and their mean height is the 7 m flume's
+//   within 0.2 %. The last 0.6 s of the window hold no whole wave.
 // At dx = 0.02 m (d / dx = 12.5, H / dx = 1.5) the run is about 3,400
-// particles over 33,000 steps.
+// particles over 30,500 steps.
 
 let depth = 0.25;                           // m, d
 let g = 9.81;
