@@ -55,16 +55,16 @@ pub fn extrapolate<K: Kernel>(
             rhs += q * mass;
         }
     }
-    let rho = if m.determinant().abs() >= DET_MIN {
-        match m.try_inverse() {
-            Some(inv) => {
-                let s = inv * rhs;
-                s[0] + (ps.pos[b] - ghost).dot(&Vector::new(s[1], s[2]))
-            }
-            None => shepard(&m, &rhs, fluid.rho0),
-        }
+    // One LU factorisation gives both the determinant and the solution.
+    let lu = m.lu();
+    let first_order = if lu.determinant().abs() >= DET_MIN {
+        lu.solve(&rhs)
     } else {
-        shepard(&m, &rhs, fluid.rho0)
+        None
+    };
+    let rho = match first_order {
+        Some(s) => s[0] + (ps.pos[b] - ghost).dot(&Vector::new(s[1], s[2])),
+        None => shepard(&m, &rhs, fluid.rho0),
     };
     let rho = rho.max(fluid.rho0);
     Extrapolated {
