@@ -4,7 +4,9 @@
 //! A pass is a gather: for every particle a it sums pair terms over a's
 //! neighbours b, in the fixed order of the cell grid, and writes only a's
 //! own slot. So passes run in parallel without locks, and the result is
-//! the same for any number of threads.
+//! the same for any number of threads. The neighbours are taken four at a
+//! time into four partial sums (`Neighbours::for_each_lanes`), and each
+//! particle's sum is compiled for the instruction path of `crate::lanes`.
 //!
 //! The passes, in the order a step runs them:
 //! 1. `continuity`: the density rate (eq. 6), a neighbour sweep; with
