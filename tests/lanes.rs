@@ -3,7 +3,8 @@
 //! deterministic across thread counts. CI's machine has AVX2, so these
 //! tests force the portable path beside it; on a CPU without AVX2 the
 //! comparisons are skipped (and said so) and the portable path is tested
-//! alone.
+//! alone. (The AVX2 path exists on x86-64 only, and so do these tests.)
+#![cfg(target_arch = "x86_64")]
 
 mod common;
 
