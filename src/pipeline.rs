@@ -378,8 +378,7 @@ fn continuity<P: Path, K: Kernel, T: PairTerm<f64>>(
     ps.drho = drho;
 }
 
-/// d rho_a / dt: the continuity pass for one particle, its neighbours
-/// summed `LANES` at a time (`Neighbours::for_each_lanes`).
+/// d rho_a / dt: the continuity pass for one particle.
 #[inline(always)]
 fn density_rate_of<P: Path, K: Kernel, T: PairTerm<f64>>(
     k: &K,
@@ -390,31 +389,61 @@ fn density_rate_of<P: Path, K: Kernel, T: PairTerm<f64>>(
     a: usize,
 ) -> f64 {
     let own = own(f, 0.0, a);
-    let mut sum = [0.0; LANES];
-    let mut s = [T::Sum::default(); LANES];
-    nb.for_each_lanes(
-        a,
-        f.pos,
+    sum_pairs(
+        terms,
+        f,
+        &own,
+        nb,
+        eta2,
         #[inline(always)]
         |r2| k.grad_factor_lanes::<P>(r2),
+        #[inline(always)]
+        |b, r_ab, g| (own.u - f.vel[b], r_ab * g, 0.0),
+    )
+}
+
+/// The sum over a's neighbours of `terms` (and what they add at the end,
+/// `PairTerm::finish`), `LANES` neighbours at a time
+/// (`Neighbours::for_each_lanes`), each lane with its own partial sum,
+/// the lanes added in order. `kernel` gives the kernel values of a group
+/// from r^2, and `pair(b, r_ab, kernel value)` the pass's (u_ab, grad_a
+/// W_ab, W_ab) of a pair.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn sum_pairs<Q: lanes::Partial, T: PairTerm<Q>>(
+    terms: &T,
+    f: &Fields,
+    own: &Own,
+    nb: &Neighbours,
+    eta2: f64,
+    kernel: impl Fn(&[f64; LANES]) -> [f64; LANES],
+    pair: impl Fn(usize, Vector, f64) -> (Vector, Vector, f64),
+) -> Q {
+    let mut q = [Q::default(); LANES];
+    let mut s = [T::Sum::default(); LANES];
+    nb.for_each_lanes(
+        own.a,
+        f.pos,
+        kernel,
         T::READS_INV_R2.then_some(eta2),
         #[inline(always)]
-        |j, b, r_ab, r2, g, inv_r2_eta2| {
+        |j, b, r_ab, r2, kv, inv_r2_eta2| {
+            let (u_ab, grad, w) = pair(b, r_ab, kv);
             let p = Pair {
                 b,
                 r_ab,
                 r2,
-                u_ab: own.u - f.vel[b],
-                grad: r_ab * g,
-                w: 0.0,
+                u_ab,
+                grad,
+                w,
                 inv_r2_eta2,
             };
-            terms.pair(f, &own, &p, &mut sum[j], &mut s[j]);
+            terms.pair(f, own, &p, &mut q[j], &mut s[j]);
         },
     );
-    let mut sum = lanes::total(sum);
-    terms.finish(f, &own, &mut sum, lanes::total(s));
-    sum
+    let mut q = lanes::total(q);
+    terms.finish(f, own, &mut q, lanes::total(s));
+    q
 }
 
 /// The filter pass, for every particle a (walls at rest and body
@@ -448,7 +477,7 @@ fn filter<P: Path, K: Kernel, T: PairTerm<Filtered>>(
         });
 }
 
-/// The filter pass for one particle, its neighbours summed `LANES` at a time.
+/// The filter pass for one particle.
 #[inline(always)]
 fn filtered_of<P: Path, K: Kernel, T: PairTerm<Filtered>>(
     k: &K,
@@ -458,32 +487,17 @@ fn filtered_of<P: Path, K: Kernel, T: PairTerm<Filtered>>(
     eta2: f64,
     a: usize,
 ) -> Filtered {
-    let own = own(f, 0.0, a);
-    let mut q = [Filtered::default(); LANES];
-    let mut s = [T::Sum::default(); LANES];
-    nb.for_each_lanes(
-        a,
-        f.pos,
+    sum_pairs(
+        terms,
+        f,
+        &own(f, 0.0, a),
+        nb,
+        eta2,
         #[inline(always)]
         |r2| k.w_lanes::<P>(r2),
-        T::READS_INV_R2.then_some(eta2),
         #[inline(always)]
-        |j, b, r_ab, r2, w, inv_r2_eta2| {
-            let p = Pair {
-                b,
-                r_ab,
-                r2,
-                u_ab: Vector::zeros(),
-                grad: Vector::zeros(),
-                w,
-                inv_r2_eta2,
-            };
-            terms.pair(f, &own, &p, &mut q[j], &mut s[j]);
-        },
-    );
-    let mut q = lanes::total(q);
-    terms.finish(f, &own, &mut q, lanes::total(s));
-    q
+        |_, _, w| (Vector::zeros(), Vector::zeros(), w),
+    )
 }
 
 /// The momentum pass (docs/method.md eq. 7), for every fluid and body particle a:
@@ -523,8 +537,9 @@ fn momentum<P: Path, K: Kernel, T: PairTerm<Vector>>(
     ps.acc = acc;
 }
 
-/// du_a/dt: the momentum pass for one fluid or body particle, its
-/// neighbours summed `LANES` at a time.
+/// du_a/dt: the momentum pass for one fluid or body particle: `sum_pairs`
+/// written out (through `sum_pairs` this pass measured 6 % slower on the
+/// seed case at dx = 10 mm, with the same bits).
 #[inline(always)]
 fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
     k: &K,
