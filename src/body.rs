@@ -6,9 +6,11 @@
 //! the equation of state), but they move rigidly with the body:
 //!   u_a = u_c + omega_c x r_ca                         (eq. 21)
 //! and each receives the acceleration f_a of the momentum equation from its
-//! fluid and wall neighbours (no gravity, no body-body pairs). Summed:
-//!   F   = sum_a m_a f_a,  L_c = sum_a r_ca x m_a f_a  (eqs. 19, 20)
-//!   du_c/dt = F/M + g,    d omega_c/dt = L_c / N_c    (eqs. 22, 23)
+//! fluid neighbours (no gravity, no wall or body pairs: solids touch
+//! through `crate::contact`). Summed, with the contact's force and torque:
+//!   F   = sum_a m_a f_a,  L_c = sum_a r_ca x m_a f_a            (eqs. 19, 20)
+//!   du_c/dt = (F + F_contact)/M + g,
+//!   d omega_c/dt = (L_c + L_contact) / N_c                      (eqs. 22, 23)
 //! with M and N_c the body's own mass and moment of inertia (from its
 //! density and shape unless given), not the sums over its particles. The
 //! sums run serially in storage order, which is the same for any number of
@@ -291,6 +293,9 @@ pub struct BodySpec {
     pub path: Option<crate::motion::Path>,
     /// The body's own boundary model (`boundary` key), if not the scene's.
     pub boundary: Option<crate::boundary::Model>,
+    /// Coulomb friction coefficient of its contacts (`friction` key;
+    /// `crate::contact`, eq. 4.4).
+    pub friction: f64,
     pub line: usize,
 }
 
@@ -312,9 +317,13 @@ pub struct Body {
     /// Their half-step values in the leapfrog.
     pub vel_half: Vector,
     pub omega_half: f64,
-    /// Force (N/m) and torque (N m/m) of the fluid and walls on the body.
+    /// Force (N/m) and torque (N m/m) of the fluid on the body (eqs. 19, 20).
     pub force: Vector,
     pub torque: f64,
+    /// Force and torque of contact with the walls and other bodies
+    /// (`crate::contact`, eqs. 4.3-4.5).
+    pub contact_force: Vector,
+    pub contact_torque: f64,
     /// The path of the prescribed degrees of freedom, and the initial
     /// orientation its angle is measured from (both from the scene).
     pub path: Option<crate::motion::Path>,
@@ -347,6 +356,8 @@ impl Body {
             omega_half: omega,
             force: Vector::zeros(),
             torque: 0.0,
+            contact_force: Vector::zeros(),
+            contact_torque: 0.0,
             path: spec.path.clone(),
             initial_angle: spec.angle,
         }
@@ -370,16 +381,17 @@ impl Body {
             .collect()
     }
 
-    /// The accelerations du_c/dt = F/M + g and d omega_c/dt = L_c/N_c
-    /// (eqs. 22, 23) of the free degrees of freedom (zero for fixed or
+    /// The accelerations du_c/dt = (F + F_contact)/M + g and d omega_c/dt =
+    /// (L_c + L_contact)/N_c (eqs. 22, 23; contact eqs. 4.3-4.5) of the free
+    /// degrees of freedom (zero for fixed or
     /// prescribed ones, whose velocity never changes).
     pub fn acceleration(&self, gravity: &Vector) -> (Vector, f64) {
         let a = match self.translation {
-            Motion::Free => self.force / self.mass + gravity,
+            Motion::Free => (self.force + self.contact_force) / self.mass + gravity,
             Motion::Fixed | Motion::Prescribed => Vector::zeros(),
         };
         let alpha = match self.rotation {
-            Motion::Free => self.torque / self.inertia,
+            Motion::Free => (self.torque + self.contact_torque) / self.inertia,
             Motion::Fixed | Motion::Prescribed => 0.0,
         };
         (a, alpha)
@@ -456,6 +468,8 @@ impl Body {
         e.f64(self.omega_half);
         e.vector(&self.force);
         e.f64(self.torque);
+        e.vector(&self.contact_force);
+        e.f64(self.contact_torque);
     }
 
     /// Reads back what `save` wrote.
@@ -469,6 +483,8 @@ impl Body {
         self.omega_half = d.f64()?;
         self.force = d.vector()?;
         self.torque = d.f64()?;
+        self.contact_force = d.vector()?;
+        self.contact_torque = d.f64()?;
         Ok(())
     }
 

@@ -116,7 +116,8 @@ pub fn second_kick(ps: &mut Particles, dt: f64) {
 }
 
 /// The names of the time-step limits, as `StepLimits::limit` reports them.
-pub const LIMIT_NAMES: [&str; 3] = ["acoustic", "force", "viscous"];
+/// The fourth, a body's contact spring, the simulation adds (eq. 4.6).
+pub const LIMIT_NAMES: [&str; 4] = ["acoustic", "force", "viscous", "contact"];
 
 /// The constants of the time-step limits.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -141,7 +142,7 @@ impl StepLimits {
     /// acoustic cfl h / (c + |u|max), force cfl sqrt(h / |a|max), viscous
     /// cfl h^2 / (2 nu).
     pub fn limit(&self, u_max: f64, a_max: f64) -> (f64, &'static str) {
-        let [acoustic_name, force_name, viscous_name] = LIMIT_NAMES;
+        let [acoustic_name, force_name, viscous_name, _] = LIMIT_NAMES;
         let acoustic = self.cfl * self.h / (self.c + u_max);
         let force = if a_max > 0.0 {
             self.cfl * (self.h / a_max).sqrt()

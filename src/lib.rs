@@ -16,7 +16,8 @@
 //!   [`pipeline`] (equation of state, continuity and momentum from
 //!   [`physics`], with a kernel from [`kernel`]), integrates with the
 //!   leapfrog ([`integrator`]), moves the bodies by the force and torque
-//!   their particles receive, and checks the run's [`health`];
+//!   their particles receive and their [`contact`] with the walls and each
+//!   other, and checks the run's [`health`];
 //! - at output instants [`probe`] samples the series; at the end the
 //!   [`run`] job compares with the [`reference`] data and writes the
 //!   [`output`]s: `series.csv`, `summary.json`, plots and snapshots.
@@ -33,6 +34,7 @@
 pub mod body;
 pub mod boundary;
 pub mod checkpoint;
+pub mod contact;
 pub mod dim;
 pub mod energy;
 pub mod error;

@@ -551,7 +551,8 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
 ) -> Vector {
     let own = own(f, f.p_rho2[a], a);
     let u_seen = f.vel_seen[a];
-    // A body particle feels only fluid and walls (docs/method.md §4).
+    // A body particle feels only fluid: solids touch through
+    // `crate::contact` (docs/method.md §4).
     let body_a = (f.kind[a] == Kind::Body) as i32 as f64;
     let mut sum = [Vector::zeros(); LANES];
     let mut s = [T::Sum::default(); LANES];
@@ -563,8 +564,9 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
         T::READS_INV_R2.then_some(eta2),
         #[inline(always)]
         |j, b, r_ab, r2, g, inv_r2_eta2| {
-            // Every term below carries grad W: zero for a body-body pair.
-            let keep = 1.0 - body_a * ((f.kind[b] == Kind::Body) as i32 as f64);
+            // Every term below carries grad W: zero for a body particle's
+            // pair with a wall or body particle.
+            let keep = 1.0 - body_a * ((f.kind[b] != Kind::Fluid) as i32 as f64);
             let p = Pair {
                 b,
                 r_ab,

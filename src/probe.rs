@@ -23,8 +23,18 @@ pub fn sample(scene: &Scene, sim: &Simulation) -> Vec<f64> {
         sim.drift_of(&e),
     ];
     for b in &sim.bodies {
+        // In the order of `scene::BODY_QUANTITIES`.
         row.extend([
-            b.centre.x, b.centre.y, b.vel.x, b.vel.y, b.omega, b.force.x, b.force.y,
+            b.centre.x,
+            b.centre.y,
+            b.vel.x,
+            b.vel.y,
+            b.omega,
+            b.angle,
+            b.force.x,
+            b.force.y,
+            b.contact_force.x,
+            b.contact_force.y,
         ]);
     }
     for p in &scene.probes {

@@ -102,6 +102,10 @@ pub struct Simulation {
     /// frame, where the fluid and bodies feel g - a_tank(t).
     gravity: Vector,
     tank_motion: Option<crate::motion::Path>,
+    /// How the bodies touch the walls and each other (none without bodies),
+    /// and the largest contact frequency of the last momentum pass (rad/s).
+    contact: Option<crate::contact::Contact>,
+    contact_omega: f64,
 }
 
 impl Simulation {
@@ -161,7 +165,25 @@ impl Simulation {
             time_origin: scene.run.time_origin,
             gravity: f.gravity(),
             tank_motion: scene.tank_motion.clone(),
+            contact: None,
+            contact_omega: 0.0,
         };
+        if !sim.bodies.is_empty() {
+            let faces = scene.tank.as_ref().map(|t| crate::contact::Faces {
+                x0: t.x0,
+                y0: t.y0,
+                x1: t.x0 + t.width,
+                top: t.y0 + t.height,
+            });
+            sim.contact = Some(crate::contact::Contact::new(
+                &sim.bodies,
+                scene.bodies.iter().map(|b| b.friction).collect(),
+                scene.dx,
+                f.rho0,
+                f.c,
+                faces,
+            ));
+        }
         sim.body_reach = body_reach(&sim.particles, sim.bodies.len());
         sim.energy0 = sim.energy().total();
         sim
@@ -344,6 +366,9 @@ impl Simulation {
         if !self.bodies.is_empty() {
             let t1 = Instant::now();
             body::reduce_forces(&self.particles, &mut self.bodies);
+            if let Some(c) = &self.contact {
+                self.contact_omega = c.apply(&mut self.bodies);
+            }
             self.timings.bodies += t1.elapsed();
         }
         Ok(())
@@ -575,7 +600,15 @@ impl Simulation {
             }
         }
         let (u_max, a_max) = (scan.u_max, scan.a_max);
-        let (dt_limit, which) = self.limits.limit(u_max, a_max);
+        let (mut dt_limit, mut which) = self.limits.limit(u_max, a_max);
+        // A body in contact: its spring resolved in steps of omega dt <= 2 C
+        // (docs/method.md §4, eq. 4.6).
+        if self.contact_omega > 0.0 {
+            let contact = 2.0 * self.limits.cfl / self.contact_omega;
+            if contact < dt_limit {
+                (dt_limit, which) = (contact, integrator::LIMIT_NAMES[3]);
+            }
+        }
         self.dt_limit = dt_limit;
         if dt_limit < self.dt_min {
             self.dt_min = dt_limit;

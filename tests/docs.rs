@@ -263,8 +263,11 @@ fn the_worked_example_writes_what_the_page_says() {
         "body_vx",
         "body_vy",
         "body_omega",
+        "body_angle",
         "body_fx",
         "body_fy",
+        "body_contact_fx",
+        "body_contact_fy",
         "penetration_depth",
         "p_floor",
     ];

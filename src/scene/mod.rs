@@ -333,6 +333,22 @@ pub const BYTES_PER_PARTICLE: f64 = 460.0;
 /// particle-step, 1e9 steps of even a small scene take months.
 pub const MAX_STEPS: f64 = 1.0e9;
 
+/// A body's quantities in `series.csv`, in column order: centre (m),
+/// velocity (m/s), angular velocity (rad/s), angle (rad), the fluid's force
+/// (eqs. 19, 20) and the contact force (eqs. 4.3-4.5), N/m.
+pub const BODY_QUANTITIES: [&str; 10] = [
+    "x",
+    "y",
+    "vx",
+    "vy",
+    "omega",
+    "angle",
+    "fx",
+    "fy",
+    "contact_fx",
+    "contact_fy",
+];
+
 /// The `series.csv` column of quantity `q` of body `i` (from 0):
 /// `body_<q>` for the first, `body<i+1>_<q>` for the others.
 pub fn body_column(i: usize, q: &str) -> String {
@@ -444,7 +460,8 @@ impl Scene {
         self.run.t_end - self.run.time_origin
     }
 
-    /// The series columns that reference data may be compared with.
+    /// The series columns that reference data may be compared with (a
+    /// body's, `BODY_QUANTITIES`, with `body_column`'s prefix).
     pub fn series_columns(&self) -> Vec<String> {
         let mut cols: Vec<String> = [
             "t",
@@ -460,7 +477,7 @@ impl Scene {
         .map(|s| s.to_string())
         .collect();
         for i in 0..self.bodies.len() {
-            for q in ["x", "y", "vx", "vy", "omega", "fx", "fy"] {
+            for q in BODY_QUANTITIES {
                 cols.push(body_column(i, q));
             }
         }

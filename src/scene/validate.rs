@@ -64,6 +64,11 @@ fn number_text(x: f64) -> String {
     }
 }
 
+/// A length (m) rounded to the micrometre, for a message.
+fn micrometres(x: f64) -> f64 {
+    (x * 1e6).round() / 1e6
+}
+
 impl Scene {
     /// Checks the scene as a whole; every error names the script line to change.
     pub fn validate(&self) -> Result<(), InputError> {
@@ -136,6 +141,32 @@ impl Scene {
                         ),
                     )
                     .hint("move the body inside the tank or enlarge the tank"));
+                }
+                // A free body must start clear of the contact film
+                // (docs/method.md §4.3), or it starts pressed into a wall.
+                let free = b.translation == crate::body::Motion::Free
+                    || b.rotation == crate::body::Motion::Free;
+                let film = 0.5 * self.dx;
+                let gaps = [
+                    ("floor", cy - hy - t.y0),
+                    ("left wall", cx - hx - t.x0),
+                    ("right wall", tx1 - cx - hx),
+                ];
+                for (face, gap) in gaps {
+                    if free && gap < film - eps {
+                        return Err(err(
+                            b.line,
+                            format!(
+                                "the body's surface starts {} m from the tank's {face}, inside the contact film of dx/2 = {} m (docs/method.md §4.3): it would start pressed into the wall",
+                                number_text(micrometres(gap)),
+                                number_text(film)
+                            ),
+                        )
+                        .hint(format!(
+                            "move the body at least {} m further from the {face} (a body resting on a wall stands dx/2 off it)",
+                            number_text(micrometres(film - gap))
+                        )));
+                    }
                 }
             }
         }

@@ -138,7 +138,7 @@ pub(super) fn body(engine: &mut Engine, b: &Shared, name: &'static str) {
 }
 
 /// The keys `body(#{...})` takes.
-const BODY_KEYS: [&str; 18] = [
+const BODY_KEYS: [&str; 19] = [
     "motion",
     "shape",
     "vertices",
@@ -157,6 +157,7 @@ const BODY_KEYS: [&str; 18] = [
     "translation",
     "rotation",
     "boundary",
+    "friction",
 ];
 
 fn body_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<BodySpec> {
@@ -303,6 +304,16 @@ fn body_spec(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<BodySpec> 
                 let name = text(ctx, v, "body", "boundary")?;
                 Some(super::boundary::model_named(ctx, "body", &name, None)?)
             }
+        },
+        friction: {
+            let mu = number("friction", Some(0.0))?;
+            if !(mu >= 0.0 && mu.is_finite()) {
+                return fail(
+                    ctx,
+                    format!("body(): `friction` is a Coulomb coefficient, 0 or more (e.g. 0.3), got {mu}"),
+                );
+            }
+            mu
         },
         line: line_of(ctx),
     })
