@@ -80,6 +80,11 @@ pub fn finished(scene: &Scene, sim: &Simulation, end: Ending) -> Summary {
         checkpoints_written: end.checkpoints_written,
         resumed_from: end.resumed_from,
         outputs: end.outputs,
+        // The path the run's passes took, not the one a new pipeline would.
+        provenance: Provenance {
+            passes_path: sim.pipeline.isa.name().into(),
+            ..provenance(scene)
+        },
         ..blank(scene)
     }
 }

@@ -36,6 +36,32 @@ pub struct ErrorEntry {
     pub damping_ratio: Option<f64>,
 }
 
+impl ErrorEntry {
+    /// A comparison with a theory: `metric` "relative", the value
+    /// measured / theory - 1, over `points` (the reference named with the
+    /// series column it reads).
+    pub fn relative(
+        reference: &str,
+        column: &str,
+        quantity: &str,
+        measured: f64,
+        theory: f64,
+        points: usize,
+    ) -> Self {
+        ErrorEntry {
+            reference: format!("{reference} ({column})"),
+            quantity: quantity.into(),
+            metric: "relative".into(),
+            value: measured / theory - 1.0,
+            unit: "1".into(),
+            points,
+            measured: Some(measured),
+            theory: Some(theory),
+            damping_ratio: None,
+        }
+    }
+}
+
 /// The peak vertical force on one body over a run.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct BodyPeak {

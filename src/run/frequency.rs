@@ -100,15 +100,15 @@ pub fn analyse(points: &[(f64, f64)], from: f64) -> Option<Oscillation> {
 /// The error entry of one check: measured over theory, minus one.
 fn entry(c: &FrequencyCheck, o: &Oscillation) -> ErrorEntry {
     ErrorEntry {
-        reference: format!("{} ({})", c.reference, c.column),
-        quantity: c.quantity.clone(),
-        metric: "relative".into(),
-        value: o.frequency_hz / c.theory_hz - 1.0,
-        unit: "1".into(),
-        points: o.periods,
-        measured: Some(o.frequency_hz),
-        theory: Some(c.theory_hz),
         damping_ratio: Some(o.damping_ratio),
+        ..ErrorEntry::relative(
+            &c.reference,
+            &c.column,
+            &c.quantity,
+            o.frequency_hz,
+            c.theory_hz,
+            o.periods,
+        )
     }
 }
 

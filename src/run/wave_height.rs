@@ -73,17 +73,14 @@ pub fn analyse(points: &[(f64, f64)], from: f64, to: f64) -> Option<WaveHeights>
 
 /// The error entry of one check: measured over theory, minus one.
 fn entry(c: &WaveHeightCheck, w: &WaveHeights) -> ErrorEntry {
-    ErrorEntry {
-        reference: format!("{} ({})", c.reference, c.column),
-        quantity: c.quantity.clone(),
-        metric: "relative".into(),
-        value: w.mean_height / c.theory_m - 1.0,
-        unit: "1".into(),
-        points: w.heights.len(),
-        measured: Some(w.mean_height),
-        theory: Some(c.theory_m),
-        damping_ratio: None,
-    }
+    ErrorEntry::relative(
+        &c.reference,
+        &c.column,
+        &c.quantity,
+        w.mean_height,
+        c.theory_m,
+        w.heights.len(),
+    )
 }
 
 /// Every wave-height check of the scene: its error entry (none where the
