@@ -10,6 +10,9 @@
 //!   run's default skin) of every particle from the grid's candidates. A
 //!   rebuild is `grid_build_permute` plus `list_build`; a run does one every
 //!   few steps (`summary.json` reports how many).
+//! - `list_rebuild`: `Neighbours::rebuild`, what a run pays per rebuild:
+//!   the grid, the permutation and the list, into the storage of the last
+//!   build.
 //! - `cell_sweep`: one parallel gather over the three candidate ranges of
 //!   `Grid::candidates`, testing every distance and counting the pairs
 //!   within the kernel support: the loop skeleton of a pass that searches
@@ -57,6 +60,12 @@ fn neighbours(c: &mut Criterion) {
         });
         group.bench_function(BenchmarkId::new("list_build", n), |b| {
             b.iter(|| Neighbours::on_sorted(list.grid.clone(), black_box(&ps.pos)))
+        });
+        // What a run pays per rebuild: sort, permute and list into the
+        // storage of the last build.
+        let (mut again, mut reused) = (ps.clone(), list.clone());
+        group.bench_function(BenchmarkId::new("list_rebuild", n), |b| {
+            b.iter(|| reused.rebuild(black_box(&mut again), radius))
         });
         group.bench_function(BenchmarkId::new("cell_sweep", n), |b| {
             b.iter(|| count_pairs(black_box(ps), &list.grid, *support))
