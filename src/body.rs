@@ -274,6 +274,12 @@ impl Motion {
     }
 }
 
+/// Whether a body with these motions moves under its forces (one degree of
+/// freedom free is enough).
+pub fn is_free(translation: Motion, rotation: Motion) -> bool {
+    translation == Motion::Free || rotation == Motion::Free
+}
+
 /// A body as a scene describes it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BodySpec {

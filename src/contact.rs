@@ -35,16 +35,6 @@ use std::f64::consts::PI;
 /// The finest spacing of contact points along an outline, in dx.
 const POINTS_PER_DX: f64 = 8.0;
 
-/// The tank's inner faces: the floor y = y0 and the side walls x = x0 and
-/// x = x1 up to y = top.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Faces {
-    pub x0: f64,
-    pub y0: f64,
-    pub x1: f64,
-    pub top: f64,
-}
-
 /// The contact model of a run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Contact {
@@ -57,7 +47,8 @@ pub struct Contact {
     points: Vec<Vec<(Vector, f64)>>,
     /// Each body's Coulomb friction coefficient.
     friction: Vec<f64>,
-    tank: Option<Faces>,
+    /// The tank's inner faces [x0, y0, x1, top] (`scene::Tank::faces`).
+    tank: Option<[f64; 4]>,
 }
 
 /// What a contact point presses into: its depth, the outward normal of
@@ -76,7 +67,7 @@ fn point_velocity(b: &Body, p: &Vector) -> Vector {
 }
 
 fn moves(b: &Body) -> bool {
-    b.translation == Motion::Free || b.rotation == Motion::Free
+    crate::body::is_free(b.translation, b.rotation)
 }
 
 /// The contact points of a shape's outline (body frame): arc midpoints,
@@ -148,7 +139,7 @@ fn near_body(b: &Body, gap: f64, p: &Vector) -> Option<Touch> {
 }
 
 /// The deepest face of the tank the world point `p` lies within `gap` of, if any.
-fn behind_faces(f: &Faces, gap: f64, p: &Vector) -> Option<Touch> {
+fn behind_faces(&[x0, y0, x1, top]: &[f64; 4], gap: f64, p: &Vector) -> Option<Touch> {
     let mut best: Option<Touch> = None;
     let mut consider = |depth: f64, normal: Vector| {
         if depth > 0.0 && best.as_ref().is_none_or(|b| depth > b.depth) {
@@ -159,10 +150,10 @@ fn behind_faces(f: &Faces, gap: f64, p: &Vector) -> Option<Touch> {
             });
         }
     };
-    consider(f.y0 + gap - p.y, Vector::new(0.0, 1.0));
-    if p.y < f.top {
-        consider(f.x0 + gap - p.x, Vector::new(1.0, 0.0));
-        consider(p.x - f.x1 + gap, Vector::new(-1.0, 0.0));
+    consider(y0 + gap - p.y, Vector::new(0.0, 1.0));
+    if p.y < top {
+        consider(x0 + gap - p.x, Vector::new(1.0, 0.0));
+        consider(p.x - x1 + gap, Vector::new(-1.0, 0.0));
     }
     best
 }
@@ -170,7 +161,7 @@ fn behind_faces(f: &Faces, gap: f64, p: &Vector) -> Option<Touch> {
 /// The contact force and torque on body `b` from the pressure eqs. 4.3-4.4
 /// over its points that touch something, with stiffness and damping
 /// `k`, `c` and friction `mu`; adds to `stiffness` the sum of k ds over
-/// them (the spring the time step must resolve, `Contact::dt`).
+/// them (the spring the time step must resolve, `Contact::apply`'s frequency).
 fn press(
     b: &Body,
     points: &[(Vector, f64)],
@@ -206,14 +197,14 @@ fn press(
 impl Contact {
     /// The contact model of bodies laid out at spacing `dx`, in a fluid of
     /// rest density `rho0` and sound speed `c0`, in a tank with `tank`'s
-    /// faces (none without a tank); `friction` per body.
+    /// faces [x0, y0, x1, top] (none without a tank); `friction` per body.
     pub fn new(
         bodies: &[Body],
         friction: Vec<f64>,
         dx: f64,
         rho0: f64,
         c0: f64,
-        tank: Option<Faces>,
+        tank: Option<[f64; 4]>,
     ) -> Self {
         Contact {
             stiffness: rho0 * c0 * c0 / dx,
@@ -245,9 +236,10 @@ impl Contact {
             if let Some(f) = &self.tank {
                 let (hx, hy) = b.shape.extent(b.angle);
                 let gap = self.film;
-                let near = b.centre.y - hy < f.y0 + gap
-                    || b.centre.x - hx < f.x0 + gap
-                    || b.centre.x + hx > f.x1 - gap;
+                let [x0, y0, x1, _] = *f;
+                let near = b.centre.y - hy < y0 + gap
+                    || b.centre.x - hx < x0 + gap
+                    || b.centre.x + hx > x1 - gap;
                 if near {
                     let (fc, tc) = press(
                         b,
@@ -267,7 +259,7 @@ impl Contact {
                 if !(moves(a) || moves(b)) {
                     continue;
                 }
-                let reach = a.shape.bounding_radius() + b.shape.bounding_radius();
+                let reach = a.shape.bounding_radius() + b.shape.bounding_radius() + self.film;
                 if (a.centre - b.centre).norm() >= reach {
                     continue;
                 }

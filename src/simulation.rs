@@ -129,12 +129,10 @@ impl Simulation {
         let limits = scene.step_limits();
         let f = &scene.fluid;
         let accounting = Accounting::new(f.eos, f.rho0, f.c, f.gravity(), &particles);
-        let max_wall_penetration = scene.health.max_wall_penetration.and_then(|d| {
-            scene
-                .tank
-                .as_ref()
-                .map(|t| (d, [t.x0, t.y0, t.x0 + t.width, t.y0 + t.height]))
-        });
+        let max_wall_penetration = scene
+            .health
+            .max_wall_penetration
+            .and_then(|d| scene.tank.as_ref().map(|t| (d, t.faces())));
         let mut sim = Simulation {
             particles,
             bodies,
@@ -169,12 +167,7 @@ impl Simulation {
             contact_omega: 0.0,
         };
         if !sim.bodies.is_empty() {
-            let faces = scene.tank.as_ref().map(|t| crate::contact::Faces {
-                x0: t.x0,
-                y0: t.y0,
-                x1: t.x0 + t.width,
-                top: t.y0 + t.height,
-            });
+            let faces = scene.tank.as_ref().map(|t| t.faces());
             sim.contact = Some(crate::contact::Contact::new(
                 &sim.bodies,
                 scene.bodies.iter().map(|b| b.friction).collect(),

@@ -69,6 +69,20 @@ pub struct Tank {
     pub line: Line,
 }
 
+impl Tank {
+    /// The inner faces [x0, y0, x1, top]: the side walls x = x0 and x = x1
+    /// up to y = top, the floor y = y0 (as `health::beyond_walls` and
+    /// `crate::contact` read them).
+    pub fn faces(&self) -> [f64; 4] {
+        [
+            self.x0,
+            self.y0,
+            self.x0 + self.width,
+            self.y0 + self.height,
+        ]
+    }
+}
+
 /// A rectangle of fluid [x0, x1] x [y0, y1], filled on a square lattice of
 /// spacing dx (particles at cell centres) and set in hydrostatic balance
 /// below the level `surface` (m).

@@ -144,8 +144,7 @@ impl Scene {
                 }
                 // A free body must start clear of the contact film
                 // (docs/method.md §4.3), or it starts pressed into a wall.
-                let free = b.translation == crate::body::Motion::Free
-                    || b.rotation == crate::body::Motion::Free;
+                let free = crate::body::is_free(b.translation, b.rotation);
                 let film = 0.5 * self.dx;
                 let gaps = [
                     ("floor", cy - hy - t.y0),
