@@ -4,7 +4,7 @@
 //! gradient used by every pair term is grad_a W_ab = (r_ab / r_ab) dW/dr
 //! (docs/method.md §1, notation).
 
-use crate::lanes::{Path, LANES};
+use crate::lanes::Path;
 use std::f64::consts::PI;
 
 /// A radial smoothing kernel of smoothing length `h`.
@@ -30,21 +30,21 @@ pub trait Kernel: Copy + Send + Sync {
     fn w_sq(&self, r2: f64) -> f64 {
         self.w(r2.sqrt())
     }
-    /// `grad_factor_sq` of `LANES` values on the instruction path `P`
+    /// `grad_factor_sq` of `N` values (a multiple of `lanes::LANES`) on the instruction path `P`
     /// (overridden where the path's vector arithmetic pays).
     #[inline(always)]
-    fn grad_factor_lanes<P: Path>(&self, r2: &[f64; LANES]) -> [f64; LANES] {
-        let mut g = [0.0; LANES];
-        for j in 0..LANES {
+    fn grad_factor_lanes<P: Path, const N: usize>(&self, r2: &[f64; N]) -> [f64; N] {
+        let mut g = [0.0; N];
+        for j in 0..N {
             g[j] = self.grad_factor_sq(r2[j]);
         }
         g
     }
-    /// `w_sq` of `LANES` values on the instruction path `P`.
+    /// `w_sq` of `N` values on the instruction path `P`.
     #[inline(always)]
-    fn w_lanes<P: Path>(&self, r2: &[f64; LANES]) -> [f64; LANES] {
-        let mut w = [0.0; LANES];
-        for j in 0..LANES {
+    fn w_lanes<P: Path, const N: usize>(&self, r2: &[f64; N]) -> [f64; N] {
+        let mut w = [0.0; N];
+        for j in 0..N {
             w[j] = self.w_sq(r2[j]);
         }
         w
@@ -142,11 +142,11 @@ impl Gaussian {
     fn inside(&self, r2: f64) -> f64 {
         (r2 < Self::CUTOFF * Self::CUTOFF * self.h * self.h) as i32 as f64
     }
-    /// exp(-r^2 / h^2) of `LANES` values.
+    /// exp(-r^2 / h^2) of `N` values.
     #[inline(always)]
-    fn exp_lanes<P: Path>(&self, r2: &[f64; LANES]) -> [f64; LANES] {
-        let mut x = [0.0; LANES];
-        for j in 0..LANES {
+    fn exp_lanes<P: Path, const N: usize>(&self, r2: &[f64; N]) -> [f64; N] {
+        let mut x = [0.0; N];
+        for j in 0..N {
             x[j] = -r2[j] * self.inv_h2;
         }
         P::exp(x)
@@ -184,19 +184,19 @@ impl Kernel for Gaussian {
         inside * self.norm * exp(-r2 * self.inv_h2)
     }
     #[inline(always)]
-    fn grad_factor_lanes<P: Path>(&self, r2: &[f64; LANES]) -> [f64; LANES] {
-        let e = self.exp_lanes::<P>(r2);
-        let mut g = [0.0; LANES];
-        for j in 0..LANES {
+    fn grad_factor_lanes<P: Path, const N: usize>(&self, r2: &[f64; N]) -> [f64; N] {
+        let e = self.exp_lanes::<P, N>(r2);
+        let mut g = [0.0; N];
+        for j in 0..N {
             g[j] = self.inside(r2[j]) * (-2.0 * self.inv_h2) * self.norm * e[j];
         }
         g
     }
     #[inline(always)]
-    fn w_lanes<P: Path>(&self, r2: &[f64; LANES]) -> [f64; LANES] {
-        let e = self.exp_lanes::<P>(r2);
-        let mut w = [0.0; LANES];
-        for j in 0..LANES {
+    fn w_lanes<P: Path, const N: usize>(&self, r2: &[f64; N]) -> [f64; N] {
+        let e = self.exp_lanes::<P, N>(r2);
+        let mut w = [0.0; N];
+        for j in 0..N {
             w[j] = self.inside(r2[j]) * self.norm * e[j];
         }
         w

@@ -11,7 +11,10 @@
 //! baseline x86-64 (or other target's) copy runs. The Gaussian's
 //! exponential, the largest cost of a pair (measured: 60 % of the
 //! continuity pass, 40 % of the momentum pass), is written for AVX2
-//! registers with the very operations of the scalar `kernel::exp`, in
+//! registers, `WIDTH` neighbours (two registers) at a time with their
+//! steps interleaved (measured 5-7 % faster on the continuity and
+//! momentum benches than one register at a time; four registers were no
+//! faster), with the very operations of the scalar `kernel::exp`, in
 //! the same order and without fused multiply-adds: the two paths give
 //! the same bits (`tests/lanes.rs`), so a result does not depend on the
 //! machine it ran on. (Fusing them was measured at most 8 % faster on
@@ -23,6 +26,10 @@ use std::sync::atomic::{AtomicU8, Ordering};
 
 /// Neighbours per group: four f64 fill one AVX2 register.
 pub const LANES: usize = 4;
+
+/// Neighbours whose kernel values are computed at once: several groups of
+/// `LANES`, so that their arithmetic chains interleave (`exp_avx2`).
+pub const WIDTH: usize = 8;
 
 /// An instruction-set path of the passes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -121,8 +128,9 @@ pub trait Path: Copy + Send + Sync + 'static {
     /// `#[inline(always)]` around `#[inline(always)]` code: it is then
     /// inlined into the path's copy and compiled with its instructions.
     fn run<R>(f: impl FnOnce() -> R) -> R;
-    /// e^x of `LANES` values (`kernel::exp`'s arithmetic).
-    fn exp(x: [f64; LANES]) -> [f64; LANES];
+    /// e^x of `N` values (`kernel::exp`'s arithmetic), `N` a multiple
+    /// of `LANES` up to `4 * LANES`.
+    fn exp<const N: usize>(x: [f64; N]) -> [f64; N];
 }
 
 /// The target's baseline instructions.
@@ -136,9 +144,9 @@ impl Path for Portable {
         f()
     }
     #[inline(always)]
-    fn exp(x: [f64; LANES]) -> [f64; LANES] {
-        let mut e = [0.0; LANES];
-        for j in 0..LANES {
+    fn exp<const N: usize>(x: [f64; N]) -> [f64; N] {
+        let mut e = [0.0; N];
+        for j in 0..N {
             e[j] = crate::kernel::exp(x[j]);
         }
         e
@@ -160,7 +168,7 @@ impl Path for Avx2 {
         unsafe { avx2(f) }
     }
     #[inline(always)]
-    fn exp(x: [f64; LANES]) -> [f64; LANES] {
+    fn exp<const N: usize>(x: [f64; N]) -> [f64; N] {
         // SAFETY: as in `run`: this path runs only where AVX2 is.
         unsafe { exp_avx2(x) }
     }
@@ -172,42 +180,66 @@ fn avx2<R>(f: impl FnOnce() -> R) -> R {
     f()
 }
 
-/// `kernel::exp` on four lanes in AVX2 registers: the same operations in
-/// the same order, so the same bits as `kernel::exp` on each lane.
+/// `kernel::exp` on `N` values in `N / 4` AVX2 registers: the same
+/// operations in the same order, so the same bits as `kernel::exp` on
+/// each value. Each step is done for all the registers before the next,
+/// so that their chains of arithmetic are interleaved: one register's
+/// chain alone is too long (its latency) for the CPU to overlap with the
+/// next group's.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline]
-fn exp_avx2(x: [f64; LANES]) -> [f64; LANES] {
+fn exp_avx2<const N: usize>(x: [f64; N]) -> [f64; N] {
     use crate::kernel::exp_constants::*;
     use std::arch::x86_64::*;
+    const { assert!(N.is_multiple_of(LANES) && N <= 4 * LANES) };
+    let m = N / LANES;
     let c = |v: f64| _mm256_set1_pd(v);
-    // SAFETY: `x` is four f64, read unaligned.
-    let x = unsafe { _mm256_loadu_pd(x.as_ptr()) };
-    let x = _mm256_min_pd(_mm256_max_pd(x, c(-700.0)), c(700.0));
-    let t = _mm256_add_pd(_mm256_mul_pd(x, c(std::f64::consts::LOG2_E)), c(SHIFT));
-    let k = _mm256_sub_pd(t, c(SHIFT));
-    let r = _mm256_sub_pd(x, _mm256_mul_pd(k, c(LN2_HI)));
-    let r = _mm256_sub_pd(r, _mm256_mul_pd(k, c(LN2_LO)));
-    let r2 = _mm256_mul_pd(r, r);
-    let r4 = _mm256_mul_pd(r2, r2);
-    let r8 = _mm256_mul_pd(r4, r4);
-    let q = |i: usize| _mm256_add_pd(c(TAYLOR[2 * i]), _mm256_mul_pd(r, c(TAYLOR[2 * i + 1])));
+    // Applies `op` to each of the m registers.
+    macro_rules! each {
+        ($($v:ident),* => $op:expr) => {{
+            let mut out = [_mm256_setzero_pd(); 4];
+            for i in 0..m {
+                $(let $v = $v[i];)*
+                out[i] = $op;
+            }
+            out
+        }};
+    }
+    let mut xs = [_mm256_setzero_pd(); 4];
+    for (i, v) in xs.iter_mut().enumerate().take(m) {
+        // SAFETY: `x` holds N >= 4 (i + 1) f64, read unaligned.
+        *v = unsafe { _mm256_loadu_pd(x.as_ptr().add(LANES * i)) };
+    }
+    let x = each!(xs => _mm256_min_pd(_mm256_max_pd(xs, c(-700.0)), c(700.0)));
+    let t = each!(x => _mm256_add_pd(_mm256_mul_pd(x, c(std::f64::consts::LOG2_E)), c(SHIFT)));
+    let k = each!(t => _mm256_sub_pd(t, c(SHIFT)));
+    let r = each!(x, k => _mm256_sub_pd(x, _mm256_mul_pd(k, c(LN2_HI))));
+    let r = each!(r, k => _mm256_sub_pd(r, _mm256_mul_pd(k, c(LN2_LO))));
+    let r2 = each!(r => _mm256_mul_pd(r, r));
+    let r4 = each!(r2 => _mm256_mul_pd(r2, r2));
+    let r8 = each!(r4 => _mm256_mul_pd(r4, r4));
+    let q = |i: usize| each!(r => _mm256_add_pd(c(TAYLOR[2 * i]), _mm256_mul_pd(r, c(TAYLOR[2 * i + 1]))));
     let (q0, q1, q2, q3, q4, q5, q6) = (q(0), q(1), q(2), q(3), q(4), q(5), q(6));
-    let s0 = _mm256_add_pd(q0, _mm256_mul_pd(q1, r2));
-    let s1 = _mm256_add_pd(q2, _mm256_mul_pd(q3, r2));
-    let s2 = _mm256_add_pd(q4, _mm256_mul_pd(q5, r2));
-    let u0 = _mm256_add_pd(s0, _mm256_mul_pd(s1, r4));
-    let u1 = _mm256_add_pd(s2, _mm256_mul_pd(q6, r4));
-    let p = _mm256_add_pd(u0, _mm256_mul_pd(u1, r8));
-    let k_bits = _mm256_sub_epi64(
-        _mm256_castpd_si256(t),
-        _mm256_set1_epi64x(SHIFT.to_bits() as i64),
-    );
-    let scale = _mm256_slli_epi64::<52>(_mm256_add_epi64(k_bits, _mm256_set1_epi64x(1023)));
-    let e = _mm256_mul_pd(p, _mm256_castsi256_pd(scale));
-    let mut out = [0.0; LANES];
-    // SAFETY: `out` is four f64, written unaligned.
-    unsafe { _mm256_storeu_pd(out.as_mut_ptr(), e) };
+    let s0 = each!(q0, q1, r2 => _mm256_add_pd(q0, _mm256_mul_pd(q1, r2)));
+    let s1 = each!(q2, q3, r2 => _mm256_add_pd(q2, _mm256_mul_pd(q3, r2)));
+    let s2 = each!(q4, q5, r2 => _mm256_add_pd(q4, _mm256_mul_pd(q5, r2)));
+    let u0 = each!(s0, s1, r4 => _mm256_add_pd(s0, _mm256_mul_pd(s1, r4)));
+    let u1 = each!(s2, q6, r4 => _mm256_add_pd(s2, _mm256_mul_pd(q6, r4)));
+    let p = each!(u0, u1, r8 => _mm256_add_pd(u0, _mm256_mul_pd(u1, r8)));
+    let e = each!(p, t => {
+        let k_bits = _mm256_sub_epi64(
+            _mm256_castpd_si256(t),
+            _mm256_set1_epi64x(SHIFT.to_bits() as i64),
+        );
+        let scale = _mm256_slli_epi64::<52>(_mm256_add_epi64(k_bits, _mm256_set1_epi64x(1023)));
+        _mm256_mul_pd(p, _mm256_castsi256_pd(scale))
+    });
+    let mut out = [0.0; N];
+    for (i, v) in e.iter().enumerate().take(m) {
+        // SAFETY: `out` holds N >= 4 (i + 1) f64, written unaligned.
+        unsafe { _mm256_storeu_pd(out.as_mut_ptr().add(LANES * i), *v) };
+    }
     out
 }
 

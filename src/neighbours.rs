@@ -18,7 +18,7 @@
 //! (`benches/step.rs` shows the cost per particle flat from 10k to 640k).
 
 use crate::dim::Vector;
-use crate::lanes::LANES;
+use crate::lanes::{LANES, WIDTH};
 use std::ops::Range;
 
 /// The cell grid of one neighbour rebuild.
@@ -336,39 +336,50 @@ impl Neighbours {
         &self,
         a: usize,
         pos: &[Vector],
-        g: impl Fn(&[f64; LANES]) -> [f64; LANES],
+        g: impl Fn(&[f64; WIDTH]) -> [f64; WIDTH],
         eta2: Option<f64>,
         mut f: impl FnMut(usize, usize, Vector, f64, f64, f64),
     ) {
         let xa = pos[a];
-        let list = self.of(a);
-        for c in list.chunks(LANES) {
-            // The group's geometry and kernel as one array per coordinate
-            // (the lanes of one vector register each); a short last group
-            // is padded with r^2 = 0, whose kernel values go unused.
-            let (mut rx, mut ry, mut r2) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-            for (j, &b) in c.iter().enumerate() {
-                let xb = pos[b as usize];
-                rx[j] = xa.x - xb.x;
-                ry[j] = xa.y - xb.y;
-                r2[j] = rx[j] * rx[j] + ry[j] * ry[j];
+        for w in self.of(a).chunks(WIDTH) {
+            // A window of `WIDTH` neighbours, as one array per coordinate
+            // (the lanes of vector registers); a short last window is
+            // padded with a itself (r = 0), whose kernel values are set to
+            // zero, which zeroes every term of those lanes (each carries
+            // the kernel) and leaves the sums' bits as without them.
+            let mut c = [a as u32; WIDTH];
+            c[..w.len()].copy_from_slice(w);
+            let (mut rx, mut ry, mut r2) = ([0.0; WIDTH], [0.0; WIDTH], [0.0; WIDTH]);
+            for k in 0..WIDTH {
+                let xb = pos[c[k] as usize];
+                rx[k] = xa.x - xb.x;
+                ry[k] = xa.y - xb.y;
+                r2[k] = rx[k] * rx[k] + ry[k] * ry[k];
             }
-            let gv = g(&r2);
-            let mut inv = [0.0; LANES];
+            let mut gv = g(&r2);
+            for v in &mut gv[w.len()..] {
+                *v = 0.0;
+            }
+            let mut inv = [0.0; WIDTH];
             if let Some(eta2) = eta2 {
-                for j in 0..LANES {
-                    inv[j] = 1.0 / (r2[j] + eta2);
+                for k in 0..WIDTH {
+                    inv[k] = 1.0 / (r2[k] + eta2);
                 }
             }
-            for (j, &b) in c.iter().enumerate() {
-                f(
-                    j,
-                    b as usize,
-                    Vector::new(rx[j], ry[j]),
-                    r2[j],
-                    gv[j],
-                    inv[j],
-                );
+            // The window's groups of `LANES`, each neighbour k to lane
+            // k % LANES: the lanes see the list's neighbours in order.
+            for i in 0..w.len().div_ceil(LANES) {
+                for j in 0..LANES {
+                    let k = LANES * i + j;
+                    f(
+                        j,
+                        c[k] as usize,
+                        Vector::new(rx[k], ry[k]),
+                        r2[k],
+                        gv[k],
+                        inv[k],
+                    );
+                }
             }
         }
     }

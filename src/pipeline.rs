@@ -30,7 +30,7 @@
 use crate::boundary;
 use crate::dim::Vector;
 use crate::kernel::{CubicSpline, Gaussian, Kernel, KernelKind, WendlandC2};
-use crate::lanes::{self, Isa, Path, LANES};
+use crate::lanes::{self, Isa, Path, LANES, WIDTH};
 use crate::model::Model;
 use crate::neighbours::Neighbours;
 use crate::particles::{Kind, Particles};
@@ -396,7 +396,7 @@ fn density_rate_of<P: Path, K: Kernel, T: PairTerm<f64>>(
         nb,
         eta2,
         #[inline(always)]
-        |r2| k.grad_factor_lanes::<P>(r2),
+        |r2| k.grad_factor_lanes::<P, WIDTH>(r2),
         #[inline(always)]
         |b, r_ab, g| (own.u - f.vel[b], r_ab * g, 0.0),
     )
@@ -416,7 +416,7 @@ fn sum_pairs<Q: lanes::Partial, T: PairTerm<Q>>(
     own: &Own,
     nb: &Neighbours,
     eta2: f64,
-    kernel: impl Fn(&[f64; LANES]) -> [f64; LANES],
+    kernel: impl Fn(&[f64; WIDTH]) -> [f64; WIDTH],
     pair: impl Fn(usize, Vector, f64) -> (Vector, Vector, f64),
 ) -> Q {
     let mut q = [Q::default(); LANES];
@@ -494,7 +494,7 @@ fn filtered_of<P: Path, K: Kernel, T: PairTerm<Filtered>>(
         nb,
         eta2,
         #[inline(always)]
-        |r2| k.w_lanes::<P>(r2),
+        |r2| k.w_lanes::<P, WIDTH>(r2),
         #[inline(always)]
         |_, _, w| (Vector::zeros(), Vector::zeros(), w),
     )
@@ -560,7 +560,7 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
         a,
         f.pos,
         #[inline(always)]
-        |r2| k.grad_factor_lanes::<P>(r2),
+        |r2| k.grad_factor_lanes::<P, WIDTH>(r2),
         T::READS_INV_R2.then_some(eta2),
         #[inline(always)]
         |j, b, r_ab, r2, g, inv_r2_eta2| {

@@ -9,7 +9,7 @@
 mod common;
 
 use splashdown::kernel::{Gaussian, Kernel};
-use splashdown::lanes::{Avx2, Isa, Path, Portable, LANES};
+use splashdown::lanes::{Avx2, Isa, Path, Portable, LANES, WIDTH};
 use splashdown::simulation::Simulation;
 
 fn have_avx2() -> bool {
@@ -38,14 +38,14 @@ fn the_vector_gaussian_gives_the_scalar_bits() {
         let w_scalar: [f64; LANES] = std::array::from_fn(|j| k.w_sq(r2[j]));
         let mut paths = vec![(
             "portable",
-            k.grad_factor_lanes::<Portable>(&r2),
-            k.w_lanes::<Portable>(&r2),
+            k.grad_factor_lanes::<Portable, LANES>(&r2),
+            k.w_lanes::<Portable, LANES>(&r2),
         )];
         if have_avx2() {
             paths.push((
                 "avx2",
-                k.grad_factor_lanes::<Avx2>(&r2),
-                k.w_lanes::<Avx2>(&r2),
+                k.grad_factor_lanes::<Avx2, LANES>(&r2),
+                k.w_lanes::<Avx2, LANES>(&r2),
             ));
         }
         for (name, g, w) in paths {
@@ -72,13 +72,15 @@ fn the_vector_gaussian_gives_the_scalar_bits() {
     // (clamped at -700 and 700), against the standard library's: within
     // 2 units in the last place.
     for i in 0..20_000 {
-        let x: [f64; LANES] = std::array::from_fn(|j| -40.0 + (i * LANES + j) as f64 * 5e-4);
+        // A window of `WIDTH` values (several AVX2 registers at once, as
+        // the passes take them).
+        let x: [f64; WIDTH] = std::array::from_fn(|j| -40.0 + (i * WIDTH + j) as f64 * 5e-4);
         let mut paths = vec![Portable::exp(x)];
         if have_avx2() {
             paths.push(Avx2::exp(x));
         }
         for e in paths {
-            for j in 0..LANES {
+            for j in 0..WIDTH {
                 assert_eq!(e[j].to_bits(), splashdown::kernel::exp(x[j]).to_bits());
                 let ulps = ((e[j] - x[j].exp()) / x[j].exp()).abs() / f64::EPSILON;
                 assert!(ulps <= 2.0, "exp({}): {ulps} ulp", x[j]);
