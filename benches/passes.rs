@@ -61,7 +61,7 @@ fn passes(c: &mut Criterion) {
         group.bench_function(id("integrate"), |b| {
             b.iter(|| {
                 let dt = 1e-9;
-                integrator::first_kick(&mut ps, dt);
+                integrator::first_kick(&mut ps, dt, None);
                 integrator::drift(&mut ps, 0.5 * dt);
                 integrator::advance_density(&mut ps, dt);
                 integrator::drift(&mut ps, 0.5 * dt);

@@ -32,24 +32,35 @@ use rayon::prelude::*;
 
 const CHUNK: usize = 1024;
 
-/// Kick: u^{n+1/2} = u^n + dt/2 a^n for fluid particles; returns the
-/// largest half-step speed.
-pub fn first_kick(ps: &mut Particles, dt: f64) -> f64 {
+/// Kick: u^{n+1/2} = u^n + dt/2 a^n for fluid particles, with the
+/// kinematic condition of impermeable tank walls where given (eq. 8.10,
+/// `boundary::kinematic`); returns the largest half-step speed and how
+/// many particles the walls held.
+pub fn first_kick(
+    ps: &mut Particles,
+    dt: f64,
+    walls: Option<&crate::boundary::kinematic::Impermeable>,
+) -> (f64, u64) {
     let half = 0.5 * dt;
-    ps.vel_half
+    let (u2, held) = ps
+        .vel_half
         .par_iter_mut()
         .zip(ps.vel.par_iter())
         .zip(ps.acc.par_iter())
-        .zip(ps.kind.par_iter())
+        .zip(ps.kind.par_iter().zip(ps.pos.par_iter()))
         .with_min_len(CHUNK)
-        .map(|(((uh, u), a), kind)| {
+        .map(|(((uh, u), a), (kind, x))| {
+            let mut held = false;
             if *kind == Kind::Fluid {
                 *uh = u + a * half;
+                if let Some(w) = walls {
+                    held = w.limit(x, uh, dt);
+                }
             }
-            uh.norm_squared()
+            (uh.norm_squared(), held as u64)
         })
-        .reduce(|| 0.0, f64::max)
-        .sqrt()
+        .reduce(|| (0.0, 0), |a, b| (a.0.max(b.0), a.1 + b.1));
+    (u2.sqrt(), held)
 }
 
 /// Drift: x += tau u^{n+1/2} for fluid particles.

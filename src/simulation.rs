@@ -102,6 +102,10 @@ pub struct Simulation {
     /// frame, where the fluid and bodies feel g - a_tank(t).
     gravity: Vector,
     tank_motion: Option<crate::motion::Path>,
+    /// The tank faces the fluid's velocity may not take it through (eq.
+    /// 8.10), and how many particle-steps they held so far.
+    impermeable: Option<crate::boundary::kinematic::Impermeable>,
+    pub wall_corrections: u64,
     /// How the bodies touch the walls and each other (none without bodies),
     /// and the largest contact frequency of the last momentum pass (rad/s).
     contact: Option<crate::contact::Contact>,
@@ -163,6 +167,8 @@ impl Simulation {
             time_origin: scene.run.time_origin,
             gravity: f.gravity(),
             tank_motion: scene.tank_motion.clone(),
+            impermeable: scene.impermeable_walls(),
+            wall_corrections: 0,
             contact: None,
             contact_omega: 0.0,
         };
@@ -197,6 +203,7 @@ impl Simulation {
             e.f64(v);
         }
         e.u64(self.rebuilds);
+        e.u64(self.wall_corrections);
         for v in [self.t, self.dt_limit, self.dt, self.dt_min, self.dt_first] {
             e.f64(v);
         }
@@ -244,6 +251,7 @@ impl Simulation {
         sim.list_skin = d.f64()?;
         sim.moved = d.f64()?;
         sim.rebuilds = d.u64()?;
+        sim.wall_corrections = d.u64()?;
         sim.t = d.f64()?;
         sim.dt_limit = d.f64()?;
         sim.dt = d.f64()?;
@@ -441,7 +449,9 @@ impl Simulation {
             }
             self.drift_bodies(0.5 * dt, t_half)?;
         }
-        let u_max = integrator::first_kick(&mut self.particles, dt);
+        let (u_max, held) =
+            integrator::first_kick(&mut self.particles, dt, self.impermeable.as_ref());
+        self.wall_corrections += held;
         let u_max = u_max
             .max(self.drift_fluid(0.5 * dt))
             .max(self.body_speed_bound());

@@ -610,3 +610,38 @@ fn expect_and_variants_exclude_each_other() {
     );
     assert!(load(&base_with(9, variant)).is_ok());
 }
+
+/// `boundary(name, #{...})`: `no_penetration` (docs/method.md eq. 8.10)
+/// is on by default with the extrapolating models and off with DBC, a
+/// script may set it either way, and a wrong key or value is refused at
+/// its line.
+#[test]
+fn boundary_options_are_checked_at_their_line() {
+    let walls = |line: &str| load(&base_with(9, line)).unwrap().impermeable_walls();
+    assert!(walls("boundary(\"dbc\");").is_none());
+    assert!(walls("boundary(\"adami\");").is_some());
+    assert!(walls("boundary(\"mdbc\"); density_diffusion(\"fourtakas\", 0.1);").is_some());
+    assert!(walls("boundary(\"dbc\", #{ no_penetration: true });").is_some());
+    assert!(walls("boundary(\"adami\", #{ no_penetration: false });").is_none());
+    assert!(
+        walls("boundary(\"adami\", #{ slip: \"free_slip\", no_penetration: false });").is_none()
+    );
+    for (text, words) in [
+        (
+            "boundary(\"dbc\", #{ slip: \"free_slip\" });",
+            "only \"adami\" takes `slip`",
+        ),
+        (
+            "boundary(\"adami\", #{ no_penetration: 1.0 });",
+            "must be true or false",
+        ),
+        (
+            "boundary(\"mdbc\", #{ no_penetraton: true });",
+            "did you mean `no_penetration`",
+        ),
+    ] {
+        let e = refusal(&base_with(9, text));
+        assert_eq!(e.line, Some(9), "{words}: {e}");
+        assert!(e.message.contains(words), "{e}");
+    }
+}

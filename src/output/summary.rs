@@ -167,6 +167,11 @@ pub struct Summary {
     /// How many times the neighbour list was built (once per step before
     /// the Verlet list; now when the skin is used up).
     pub neighbour_builds: u64,
+    /// Fluid particle-steps whose approach to a tank face the kinematic
+    /// condition of impermeable walls limited (docs/method.md eq. 8.10;
+    /// 0 when the run does not impose it).
+    #[serde(default)]
+    pub wall_corrections: u64,
     /// Mean list length per particle (self included) at the last build,
     /// and the list's memory at that build (bytes).
     pub neighbours_per_particle: f64,

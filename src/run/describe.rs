@@ -71,8 +71,13 @@ pub fn describe(scene: &Scene) -> String {
     }
     s += &format!("model        {}\n", scene.model.label());
     s += &format!(
-        "boundary     {}\n",
-        crate::boundary::Boundary::new(scene).label()
+        "boundary     {}{}\n",
+        crate::boundary::Boundary::new(scene).label(),
+        if scene.impermeable_walls().is_some() {
+            ", tank faces impermeable (eq. 8.10)"
+        } else {
+            ""
+        }
     );
     for w in scene.warnings() {
         s += &format!("warning      {w}\n");

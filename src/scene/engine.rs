@@ -49,6 +49,7 @@ struct Builder {
     fluid: Fluid,
     model: Model,
     boundary: Option<crate::boundary::Model>,
+    no_penetration: Option<bool>,
     tank: Option<Tank>,
     tank_motion: Option<(crate::motion::Path, Line)>,
     blocks: Vec<Block>,

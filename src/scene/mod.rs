@@ -273,6 +273,10 @@ pub struct Scene {
     /// The boundary model of the tank, and of every body without its own
     /// (`boundary(...)`; default DBC).
     pub boundary: crate::boundary::Model,
+    /// Whether the tank's faces hold the fluid kinematically (eq. 8.10,
+    /// `boundary(name, #{ no_penetration })`); unset, they do with the
+    /// extrapolating models (`Scene::no_penetration`).
+    pub no_penetration: Option<bool>,
     pub tank: Option<Tank>,
     /// The tank's prescribed translation (`tank_motion`): the run is
     /// computed in the tank's frame (`crate::simulation`).
@@ -374,6 +378,21 @@ pub fn body_column(i: usize, q: &str) -> String {
 }
 
 impl Scene {
+    /// The impermeable tank faces of eq. 8.10, if the run holds the fluid
+    /// kinematically at them: by default with the extrapolating models
+    /// (Adami, mDBC), whose wall pressure cannot hold a sheet at p = 0;
+    /// not with DBC, the seed's, unless the scene asks.
+    pub fn impermeable_walls(&self) -> Option<crate::boundary::kinematic::Impermeable> {
+        let on = self
+            .no_penetration
+            .unwrap_or(self.boundary != crate::boundary::Model::Dbc);
+        let tank = self.tank.as_ref().filter(|_| on)?;
+        Some(crate::boundary::kinematic::Impermeable {
+            faces: tank.faces(),
+            slack: 1e-9 * self.dx,
+        })
+    }
+
     /// dx, h, the kernel support and the neighbour skin, computed once.
     pub fn resolution(&self) -> crate::kernel::Resolution {
         crate::kernel::Resolution::new(self.kernel, self.dx, self.h_over_dx, self.run.skin_over_h)

@@ -1,6 +1,8 @@
 //! `boundary(name)`, `boundary(name, options)`: the boundary model of the
 //! tank and of every body without its own (docs/method.md §3, §8; see
-//! `crate::boundary`), and the model named by a body's `boundary` key.
+//! `crate::boundary`), whether the tank's faces are impermeable on the
+//! fluid's velocity (eq. 8.10), and the model named by a body's `boundary`
+//! key.
 
 use super::args::{check_keys, choice, fail, text, RhaiResult, HINT};
 use super::{with, Shared};
@@ -9,7 +11,7 @@ use crate::error::did_you_mean;
 use rhai::{Dynamic, Engine, NativeCallContext};
 
 /// The keys `boundary(name, #{...})` takes.
-const KEYS: [&str; 1] = ["slip"];
+const KEYS: [&str; 2] = ["slip", "no_penetration"];
 
 /// The model called `name` (in `func`'s errors), with the options `spec`.
 pub(super) fn model_named(
@@ -19,17 +21,16 @@ pub(super) fn model_named(
     spec: Option<&rhai::Map>,
 ) -> RhaiResult<Model> {
     let slip = match spec {
-        None => None,
-        Some(spec) => {
-            check_keys(ctx, func, spec, &KEYS)?;
+        Some(spec) if spec.contains_key("slip") => {
             if name != "adami" {
                 return fail(
                     ctx,
-                    format!("{func}(\"{name}\", ...): only \"adami\" takes options{HINT}write {func}(\"{name}\") or {func}(\"adami\", #{{ slip: \"free_slip\" }})"),
+                    format!("{func}(\"{name}\", ...): only \"adami\" takes `slip`{HINT}leave `slip` out, or write {func}(\"adami\", #{{ slip: \"free_slip\" }})"),
                 );
             }
             Slip::from_name(choice(ctx, func, spec, "slip", &Slip::NAMES)?)
         }
+        _ => None,
     };
     match Model::from_name(name, slip) {
         Some(m) => Ok(m),
@@ -43,7 +44,24 @@ pub(super) fn model_named(
     }
 }
 
-/// `boundary(name)`, `boundary(name, #{ slip: "no_slip" | "free_slip" })`.
+/// Whether `spec` makes the tank's faces impermeable (`no_penetration`,
+/// eq. 8.10), if it says.
+fn no_penetration(ctx: &NativeCallContext, spec: &rhai::Map) -> RhaiResult<Option<bool>> {
+    check_keys(ctx, "boundary", spec, &KEYS)?;
+    match spec.get("no_penetration") {
+        None => Ok(None),
+        Some(v) => match v.as_bool() {
+            Ok(x) => Ok(Some(x)),
+            Err(t) => fail(
+                ctx,
+                format!("boundary(): `no_penetration` must be true or false, not a {t}"),
+            ),
+        },
+    }
+}
+
+/// `boundary(name)`, `boundary(name, #{ slip: "no_slip" | "free_slip",
+/// no_penetration: true | false })`.
 pub(super) fn boundary(engine: &mut Engine, b: &Shared, name: &'static str) {
     let s = b.clone();
     engine.register_fn(
@@ -53,6 +71,7 @@ pub(super) fn boundary(engine: &mut Engine, b: &Shared, name: &'static str) {
             let m = model_named(&ctx, "boundary", &model_name, None)?;
             with(&s, |b| {
                 b.boundary = Some(m);
+                b.no_penetration = None;
                 b.lines.boundary = Some(super::args::line_of(&ctx));
             });
             Ok(())
@@ -63,9 +82,11 @@ pub(super) fn boundary(engine: &mut Engine, b: &Shared, name: &'static str) {
         name,
         move |ctx: NativeCallContext, model: Dynamic, spec: rhai::Map| -> RhaiResult<()> {
             let model_name = text(&ctx, &model, "boundary", "name")?;
+            let hold = no_penetration(&ctx, &spec)?;
             let m = model_named(&ctx, "boundary", &model_name, Some(&spec))?;
             with(&s, |b| {
                 b.boundary = Some(m);
+                b.no_penetration = hold;
                 b.lines.boundary = Some(super::args::line_of(&ctx));
             });
             Ok(())

@@ -236,6 +236,7 @@ fn finish(b: Builder, path: &Path) -> Result<Scene, InputError> {
         health: b.health,
         model: b.model,
         boundary: b.boundary.unwrap_or(crate::boundary::Model::Dbc),
+        no_penetration: b.no_penetration,
         jitter: b.jitter,
         sweep: b.sweep,
         expect: b.expect,
