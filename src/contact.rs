@@ -29,6 +29,7 @@
 //! `Contact::apply`'s frequency).
 
 use crate::body::{rotate, Body, Motion, Shape};
+use crate::boundary::Faces;
 use crate::dim::{cross, Vector};
 use std::f64::consts::PI;
 
@@ -47,8 +48,8 @@ pub struct Contact {
     points: Vec<Vec<(Vector, f64)>>,
     /// Each body's Coulomb friction coefficient.
     friction: Vec<f64>,
-    /// The tank's inner faces [x0, y0, x1, top] (`scene::Tank::faces`).
-    tank: Option<[f64; 4]>,
+    /// The tank's inner faces (`Scene::tank_faces`).
+    tank: Option<Faces>,
 }
 
 /// What a contact point presses into: its depth, the outward normal of
@@ -139,7 +140,7 @@ fn near_body(b: &Body, gap: f64, p: &Vector) -> Option<Touch> {
 }
 
 /// The deepest face of the tank the world point `p` lies within `gap` of, if any.
-fn behind_faces(&[x0, y0, x1, top]: &[f64; 4], gap: f64, p: &Vector) -> Option<Touch> {
+fn behind_faces(faces: &Faces, gap: f64, p: &Vector) -> Option<Touch> {
     let mut best: Option<Touch> = None;
     let mut consider = |depth: f64, normal: Vector| {
         if depth > 0.0 && best.as_ref().is_none_or(|b| depth > b.depth) {
@@ -150,10 +151,10 @@ fn behind_faces(&[x0, y0, x1, top]: &[f64; 4], gap: f64, p: &Vector) -> Option<T
             });
         }
     };
-    consider(y0 + gap - p.y, Vector::new(0.0, 1.0));
-    if p.y < top {
-        consider(x0 + gap - p.x, Vector::new(1.0, 0.0));
-        consider(p.x - x1 + gap, Vector::new(-1.0, 0.0));
+    consider(gap - faces.above_floor(p), Vector::new(0.0, 1.0));
+    if let Some((back, far)) = faces.inside_sides(p) {
+        consider(gap - back, Vector::new(1.0, 0.0));
+        consider(gap - far, Vector::new(-1.0, 0.0));
     }
     best
 }
@@ -197,14 +198,14 @@ fn press(
 impl Contact {
     /// The contact model of bodies laid out at spacing `dx`, in a fluid of
     /// rest density `rho0` and sound speed `c0`, in a tank with `tank`'s
-    /// faces [x0, y0, x1, top] (none without a tank); `friction` per body.
+    /// faces (none without a tank); `friction` per body.
     pub fn new(
         bodies: &[Body],
         friction: Vec<f64>,
         dx: f64,
         rho0: f64,
         c0: f64,
-        tank: Option<[f64; 4]>,
+        tank: Option<Faces>,
     ) -> Self {
         Contact {
             stiffness: rho0 * c0 * c0 / dx,
@@ -236,10 +237,9 @@ impl Contact {
             if let Some(f) = &self.tank {
                 let (hx, hy) = b.shape.extent(b.angle);
                 let gap = self.film;
-                let [x0, y0, x1, _] = *f;
-                let near = b.centre.y - hy < y0 + gap
-                    || b.centre.x - hx < x0 + gap
-                    || b.centre.x + hx > x1 - gap;
+                let near = b.centre.y - hy < f.y0 + gap
+                    || b.centre.x - hx < f.x0 + gap
+                    || b.centre.x + hx > f.x1 - gap;
                 if near {
                     let (fc, tc) = press(
                         b,

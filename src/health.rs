@@ -145,26 +145,19 @@ pub fn first_escaped(ps: &Particles, domain: &[f64; 4]) -> Option<usize> {
         })
 }
 
-/// How far (m) `x` is beyond the tank faces [x0, y0, x1, top] (left wall,
-/// floor, right wall, and the walls' top; negative inside). A side wall
-/// counts up to its top only: a particle above it has gone over the wall,
-/// not through it (the escape domain sees it).
-pub fn beyond_walls(x: &crate::dim::Vector, faces: &[f64; 4]) -> f64 {
-    let sides = if x.y <= faces[3] {
-        (faces[0] - x.x).max(x.x - faces[2])
-    } else {
-        f64::NEG_INFINITY
-    };
-    sides.max(faces[1] - x.y)
-}
-
-/// The first moving particle more than `depth` beyond the tank faces.
-pub fn first_through_wall(ps: &Particles, faces: &[f64; 4], depth: f64) -> Option<usize> {
+/// The first moving particle more than `depth` deep in the tank's walls
+/// (`Faces::depth_in_walls`: inside the solid behind a face, not over a
+/// wall or on its top).
+pub fn first_through_wall(
+    ps: &Particles,
+    faces: &crate::boundary::Faces,
+    depth: f64,
+) -> Option<usize> {
     (0..ps.len())
         .into_par_iter()
         .with_min_len(1024)
         .find_first(|&i| {
-            crate::boundary::moves(ps.kind[i]) && beyond_walls(&ps.pos[i], faces) > depth
+            crate::boundary::moves(ps.kind[i]) && faces.depth_in_walls(&ps.pos[i]) > depth
         })
 }
 
@@ -178,23 +171,4 @@ pub fn describe(ps: &Particles, i: usize) -> String {
         x.x,
         x.y
     )
-}
-
-#[cfg(test)]
-mod tests {
-    use super::beyond_walls;
-    use crate::dim::Vector;
-
-    /// Through a side wall below its top counts; over it, above the top,
-    /// does not; the floor counts at any x.
-    #[test]
-    fn a_particle_over_a_wall_has_not_gone_through_it() {
-        let faces = [0.0, 0.0, 1.0, 0.5];
-        let through = beyond_walls(&Vector::new(1.002, 0.4), &faces);
-        assert!((through - 0.002).abs() < 1e-12, "{through}");
-        assert!(beyond_walls(&Vector::new(1.002, 0.6), &faces) < 0.0);
-        assert!(beyond_walls(&Vector::new(-0.3, 0.6), &faces) < 0.0);
-        assert!((beyond_walls(&Vector::new(0.5, -0.01), &faces) - 0.01).abs() < 1e-12);
-        assert!(beyond_walls(&Vector::new(0.5, 0.2), &faces) < 0.0);
-    }
 }

@@ -94,8 +94,8 @@ pub struct Simulation {
     /// Stop when (E - E0) / E0 exceeds this (checked every step).
     pub max_energy_drift: Option<f64>,
     /// Stop when a moving particle is this far (m) beyond the tank's inner
-    /// faces [x0, y0, x1, top] (checked every step; `health::beyond_walls`).
-    pub max_wall_penetration: Option<(f64, [f64; 4])>,
+    /// faces, in the walls' solid (checked every step; `health::first_through_wall`).
+    pub max_wall_penetration: Option<(f64, crate::boundary::Faces)>,
     /// The reported time at the start (s), which paths are functions of.
     time_origin: f64,
     /// The scene's gravity, and the tank's path: the run is in the tank's
@@ -136,7 +136,7 @@ impl Simulation {
         let max_wall_penetration = scene
             .health
             .max_wall_penetration
-            .and_then(|d| scene.tank.as_ref().map(|t| (d, t.faces())));
+            .and_then(|d| scene.tank_faces().map(|f| (d, f)));
         let mut sim = Simulation {
             particles,
             bodies,
@@ -173,7 +173,7 @@ impl Simulation {
             contact_omega: 0.0,
         };
         if !sim.bodies.is_empty() {
-            let faces = scene.tank.as_ref().map(|t| t.faces());
+            let faces = scene.tank_faces();
             sim.contact = Some(crate::contact::Contact::new(
                 &sim.bodies,
                 scene.bodies.iter().map(|b| b.friction).collect(),
@@ -582,7 +582,7 @@ impl Simulation {
                     reason: format!(
                         "{} is {:.3e} m beyond the tank's walls (limit {depth:.3e} m) at {}",
                         health::describe(ps, i),
-                        health::beyond_walls(&ps.pos[i], &faces),
+                        faces.depth_in_walls(&ps.pos[i]),
                         self.when()
                     ),
                 });

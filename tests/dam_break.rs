@@ -42,11 +42,11 @@ fn surge_front_follows_martin_moyce() {
     }
 }
 
-/// The deepest any fluid particle of `scene` gets past the tank's faces
-/// over its run (m; negative inside), and how many particle-steps the
+/// The deepest any fluid particle of `scene` gets into the tank's walls
+/// over its run (m, `Faces::depth_in_walls`; negative outside), and how many particle-steps the
 /// kinematic condition of eq. 8.10 held.
 fn deepest_past_walls(scene: &splashdown::Scene) -> (f64, u64) {
-    let faces = scene.tank.as_ref().unwrap().faces();
+    let faces = scene.tank_faces().unwrap();
     // Measured here over the whole run, not stopped at the case's limit.
     let mut scene = scene.clone();
     scene.health.max_wall_penetration = None;
@@ -58,7 +58,7 @@ fn deepest_past_walls(scene: &splashdown::Scene) -> (f64, u64) {
         let ps = &sim.particles;
         for i in 0..ps.len() {
             if ps.kind[i] == splashdown::particles::Kind::Fluid {
-                deepest = deepest.max(splashdown::health::beyond_walls(&ps.pos[i], &faces));
+                deepest = deepest.max(faces.depth_in_walls(&ps.pos[i]));
             }
         }
     }

@@ -20,7 +20,7 @@ gravity(0.0, -g);
 sound_speed(param("c", 60.0));
 density_diffusion("fourtakas", 0.1);
 boundary(model);
-tank(3.0 * a, 5.0 * a);                     // tall enough that the run-up stays on the wall
+tank(3.0 * a, 5.0 * a);                     // the run-up's bulk stays below the top; its jet can land on a wall's top
 fluid_block(0.0, 0.0, a, 2.0 * a);
 run_until(param("t_end", 0.6));
 output_every(0.005);

@@ -1,5 +1,6 @@
 //! The kinematic condition of an impermeable tank wall (docs/method.md
-//! eq. 8.10): fluid does not flow through the tank's floor and side walls.
+//! eq. 8.10): fluid does not flow through the tank's floor and side walls,
+//! nor into the walls' tops where a splash lands on them (`faces`).
 //!
 //! An extrapolating wall (Adami, mDBC) pushes fluid back with the
 //! pressure it extrapolates from that fluid. A thin sheet of fluid
@@ -17,14 +18,15 @@
 //! particle-steps it limited, a run reports (`summary.json`
 //! `wall_corrections`).
 
+use super::faces::Faces;
 use crate::dim::Vector;
 
-/// The tank's inner faces [x0, y0, x1, top] (`scene::Tank::faces`), made
-/// impermeable: the floor y = y0 and the side walls x = x0 and x = x1
-/// below y = top (the tank is open above them).
+/// The tank's inner faces (`Scene::tank_faces`), made impermeable: the
+/// floor, the side walls below their top (the tank is open above), and
+/// the walls' top faces, where a splash over a wall lands.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Impermeable {
-    pub faces: [f64; 4],
+    pub faces: Faces,
     /// How far past a face (m) a particle still counts as at it: the
     /// round-off of a drift onto the face leaves it up to an ulp beyond.
     pub slack: f64,
@@ -36,7 +38,6 @@ impl Impermeable {
     /// u_n <= d / dt toward each face. Returns whether it changed `u`.
     #[inline]
     pub fn limit(&self, x: &Vector, u: &mut Vector, dt: f64) -> bool {
-        let [x0, y0, x1, top] = self.faces;
         let mut changed = false;
         // d: the distance inside the face; approach: the speed toward it.
         // A particle the drift's round-off left just past the face (d < 0,
@@ -49,15 +50,20 @@ impl Impermeable {
                 d.max(0.0) / dt
             })
         };
-        if let Some(s) = hold(x.y - y0, -u.y) {
+        if let Some(s) = hold(self.faces.above_floor(x), -u.y) {
             u.y = -s;
         }
-        if x.y <= top {
-            if let Some(s) = hold(x.x - x0, -u.x) {
+        if let Some((back, far)) = self.faces.inside_sides(x) {
+            if let Some(s) = hold(back, -u.x) {
                 u.x = -s;
             }
-            if let Some(s) = hold(x1 - x.x, u.x) {
+            if let Some(s) = hold(far, u.x) {
                 u.x = s;
+            }
+        }
+        if let Some(d) = self.faces.above_wall_tops(x) {
+            if let Some(s) = hold(d, -u.y) {
+                u.y = -s;
             }
         }
         changed
@@ -69,7 +75,13 @@ mod tests {
     use super::*;
 
     const WALLS: Impermeable = Impermeable {
-        faces: [0.0, 0.0, 1.0, 0.5],
+        faces: Faces {
+            x0: 0.0,
+            y0: 0.0,
+            x1: 1.0,
+            top: 0.5,
+            thickness: 0.015,
+        },
         slack: 1e-6,
     };
 
@@ -101,6 +113,15 @@ mod tests {
         let mut u = Vector::new(-5.0, 0.0);
         assert!(WALLS.limit(&Vector::new(0.001, 0.2), &mut u, dt));
         assert!((u.x + 1.0).abs() < 1e-9);
+    }
+
+    /// A splash over the back wall lands on its top and slides there.
+    #[test]
+    fn a_particle_landing_on_a_wall_top_stays_on_it() {
+        let (x, dt) = (Vector::new(-0.01, 0.501), 1e-3);
+        let mut u = Vector::new(-0.5, -2.0);
+        assert!(WALLS.limit(&x, &mut u, dt));
+        assert!((u.y + 1.0).abs() < 1e-9 && u.x == -0.5, "{u:?}");
     }
 
     #[test]

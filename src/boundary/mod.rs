@@ -21,15 +21,18 @@
 //!
 //! How the particles are laid out, and where each one's ghost node lies
 //! (the interface geometry, from the tank's and bodies' shapes), is
-//! [`layout`]'s. With the extrapolating models the tank's faces are also
+//! [`layout`]'s; where the tank's faces and the solid behind them are,
+//! [`faces`]'s. With the extrapolating models the tank's faces are also
 //! impermeable on the fluid's velocity ([`kinematic`], eq. 8.10), where
 //! the wall pressure of a thin sheet is too small to hold it.
 
 pub mod adami;
+pub mod faces;
 pub mod kinematic;
 pub mod layout;
 pub mod mdbc;
 
+pub use faces::Faces;
 pub use layout::{tank_walls, LAYERS};
 
 use crate::dim::Vector;

@@ -69,20 +69,6 @@ pub struct Tank {
     pub line: Line,
 }
 
-impl Tank {
-    /// The inner faces [x0, y0, x1, top]: the side walls x = x0 and x = x1
-    /// up to y = top, the floor y = y0 (as `health::beyond_walls` and
-    /// `crate::contact` read them).
-    pub fn faces(&self) -> [f64; 4] {
-        [
-            self.x0,
-            self.y0,
-            self.x0 + self.width,
-            self.y0 + self.height,
-        ]
-    }
-}
-
 /// A rectangle of fluid [x0, x1] x [y0, y1], filled on a square lattice of
 /// spacing dx (particles at cell centres) and set in hydrostatic balance
 /// below the level `surface` (m).
@@ -386,10 +372,22 @@ impl Scene {
         let on = self
             .no_penetration
             .unwrap_or(self.boundary != crate::boundary::Model::Dbc);
-        let tank = self.tank.as_ref().filter(|_| on)?;
+        let faces = self.tank_faces().filter(|_| on)?;
         Some(crate::boundary::kinematic::Impermeable {
-            faces: tank.faces(),
+            faces,
             slack: 1e-9 * self.dx,
+        })
+    }
+
+    /// The tank's inner faces and the solid of its wall layers behind
+    /// them, `LAYERS` dx deep (`boundary::faces`); none without a tank.
+    pub fn tank_faces(&self) -> Option<crate::boundary::Faces> {
+        self.tank.as_ref().map(|t| crate::boundary::Faces {
+            x0: t.x0,
+            y0: t.y0,
+            x1: t.x0 + t.width,
+            top: t.y0 + t.height,
+            thickness: crate::boundary::LAYERS as f64 * self.dx,
         })
     }
 

@@ -18,8 +18,9 @@ pub(super) const LINE_PLOT_TICKS: usize = 10;
 /// Fraction of the data range added on each side of a line plot's axes.
 pub(super) const AXIS_MARGIN: f64 = 0.05;
 
-/// Colours given to the curves of a line plot, in order (then repeated).
-pub(super) const CURVE_COLOURS: [RGBColor; 8] = [
+/// Colours given to the curves of a line plot, in order (then repeated):
+/// twelve, so the headline sweep's ten variants each have their own.
+pub(super) const CURVE_COLOURS: [RGBColor; 12] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
@@ -28,6 +29,10 @@ pub(super) const CURVE_COLOURS: [RGBColor; 8] = [
     RGBColor(140, 86, 75),
     RGBColor(227, 119, 194),
     RGBColor(23, 190, 207),
+    RGBColor(188, 189, 34),
+    RGBColor(0, 0, 0),
+    RGBColor(0, 0, 128),
+    RGBColor(127, 127, 127),
 ];
 
 /// An x-y plot (PNG, 1024x720) of several curves with a legend, axis labels and a title.
@@ -292,6 +297,17 @@ where
 mod tests {
     use super::*;
     use crate::output::plot::testing::{assert_png, clean_up, scratch_dir};
+
+    /// The sweep's variants are told apart by colour: no two of the
+    /// palette's colours are the same.
+    #[test]
+    fn the_curve_colours_differ() {
+        for (i, a) in CURVE_COLOURS.iter().enumerate() {
+            for b in &CURVE_COLOURS[i + 1..] {
+                assert_ne!(a, b);
+            }
+        }
+    }
 
     #[test]
     fn line_plots_are_written() {
