@@ -92,3 +92,17 @@ compare(#{
     exclude: [0.33107, 0.34023],
     axes: "si", style: "markers",
 });
+
+// `splashdown sweep scenarios/water_entry_neutral.rhai`: the boundary
+// models on the neutrally buoyant entry at 10, 7 and 5 mm (issue 15's
+// figures): DBC as published, Adami's walls with and without delta-SPH,
+// and mDBC (which needs density diffusion).
+sweep(#{
+    dx: [0.01, 0.007, 0.005],
+    variants: [
+        #{ label: "NS (eq. 7), DBC", model: "ns" },
+        #{ label: "NS, Adami walls", model: "ns", boundary: "adami" },
+        #{ label: "NS + delta-SPH, Adami walls", model: "ns", boundary: "adami", density_diffusion: "fourtakas" },
+        #{ label: "NS + delta-SPH, mDBC walls", model: "ns", boundary: "mdbc", density_diffusion: "fourtakas" },
+    ],
+});
