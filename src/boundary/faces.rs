@@ -44,20 +44,23 @@ impl Faces {
         over.then(|| x.y - self.top)
     }
 
-    /// How deep (m) `x` lies in the walls' solid, from the surfaces water
-    /// reaches it by: past the inner faces, and below a wall's top;
-    /// negative outside the solid. A particle over a side wall, or one
-    /// resting on a wall's top, is not in it; nor is one that went over a
-    /// wall and fell outside the tank (the domain limit's to see).
+    /// How deep (m) `x` lies in the walls' solid: its distance to the
+    /// solid's nearest surface (an inner face, a wall's top, an outer
+    /// face); negative outside the solid. A particle over a side wall, one
+    /// resting on a wall's top, or one that went over a wall and slides
+    /// down its outer face is not in it (one fallen outside the tank is
+    /// the domain limit's to see).
     pub fn depth_in_walls(&self, x: &Vector) -> f64 {
         let t = self.thickness;
-        if x.x < self.x0 - t || x.x > self.x1 + t || x.y < self.y0 - t {
-            return f64::NEG_INFINITY;
-        }
         // Past the inner faces: the largest of the three (zero or less
         // for a point in the tank).
         let past = (self.x0 - x.x).max(x.x - self.x1).max(self.y0 - x.y);
-        past.min(self.top - x.y)
+        // To the other surfaces: the walls' top, the outer faces.
+        let other = (self.top - x.y)
+            .min(x.x - (self.x0 - t))
+            .min(self.x1 + t - x.x)
+            .min(x.y - (self.y0 - t));
+        past.min(other)
     }
 }
 
@@ -81,7 +84,7 @@ mod tests {
         let d = |x, y| FACES.depth_in_walls(&Vector::new(x, y));
         assert!((d(1.002, 0.4) - 0.002).abs() < 1e-12);
         assert!((d(-0.003, 0.2) - 0.003).abs() < 1e-12);
-        assert!((d(0.5, -0.01) - 0.01).abs() < 1e-12);
+        assert!((d(0.5, -0.005) - 0.005).abs() < 1e-12);
         // On the back wall's top, an ulp under it, 3 dx beyond its face:
         // the splash of a dam break lands there.
         assert!(d(-0.0141, 0.5 - 1e-6) <= 1e-6);
