@@ -308,6 +308,32 @@ fn a_dry_drop_into_an_empty_tank_is_a_valid_scene() {
     assert!(text.contains("particles    fluid 0,"), "{text}");
 }
 
+/// Two free bodies a hair apart would start pressed together through
+/// the contact film: refused at the second, with how far to move it.
+#[test]
+fn free_bodies_within_the_contact_film_are_refused_at_the_second() {
+    let first = "body(#{ shape: \"circle\", radius: 0.03, x: 0.15, y: 0.25, density: 500.0 });";
+    let second = "body(#{ shape: \"circle\", radius: 0.03, x: 0.212, y: 0.25, density: 500.0 });";
+    let src = base_with(9, first) + second + "\n";
+    let s = script(&src);
+    let out = check(&s.path, &[]);
+    refused_at(
+        &out,
+        &s.path,
+        10,
+        &["contact film", "body at line 9", "0.008 m further apart"],
+    );
+    // Clear of the film (gap 0.011 m > dx/2), the same pair is accepted.
+    let clear = second.replace("0.212", "0.221");
+    let s = script(&(base_with(9, first) + clear.as_str() + "\n"));
+    let out = check(&s.path, &[]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 #[test]
 fn overlapping_bodies_are_refused_at_the_second() {
     let body = "body(#{ shape: \"circle\", radius: 0.03, x: 0.3, y: 0.25, density: 500.0 });";

@@ -173,13 +173,34 @@ impl Scene {
             for b in &self.bodies[..i] {
                 let d = ((a.centre[0] - b.centre[0]).powi(2) + (a.centre[1] - b.centre[1]).powi(2))
                     .sqrt();
-                if d < a.shape.bounding_radius() + b.shape.bounding_radius() {
+                let reach = a.shape.bounding_radius() + b.shape.bounding_radius();
+                if d < reach {
                     return Err(err(
                         a.line,
                         "this body may overlap an earlier one (their bounding circles intersect)"
                             .into(),
                     )
                     .hint("move the bodies apart"));
+                }
+                // A free body must also start clear of another's contact
+                // film (docs/method.md §4.3), or the two start pressed together.
+                let free = crate::body::is_free(a.translation, a.rotation)
+                    || crate::body::is_free(b.translation, b.rotation);
+                let film = 0.5 * self.dx;
+                if free && d - reach < film - 1e-9 * self.dx {
+                    return Err(err(
+                        a.line,
+                        format!(
+                            "this body's bounding circle starts {} m from the one of the body at line {}, inside the contact film of dx/2 = {} m (docs/method.md §4.3): they may start pressed together",
+                            number_text(micrometres(d - reach)),
+                            b.line,
+                            number_text(film)
+                        ),
+                    )
+                    .hint(format!(
+                        "move the bodies at least {} m further apart",
+                        number_text(micrometres(film - (d - reach)))
+                    )));
                 }
             }
         }
