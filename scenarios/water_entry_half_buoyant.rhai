@@ -48,8 +48,17 @@ if xsph_eps > 0.0 { xsph(xsph_eps); }
 max_density_deviation(param("max_density_deviation", 0.1));
 
 // The boundary model of the walls and bodies (docs/method.md §3, §8):
-// "dbc" (the seed's dynamic boundary particles), "adami" or "mdbc".
-boundary(param("boundary", "dbc"));
+// "dbc" (the seed's dynamic boundary particles), "adami" or "mdbc"; with
+// "adami", the velocity the viscous term sees at walls and bodies: "no_slip"
+// or "free_slip" (the boundary layer, about 0.1 mm thick at Re = 3e5, is
+// far thinner than dx either way).
+let wall_model = param("boundary", "dbc");
+let slip = param("slip", "no_slip");
+if wall_model == "adami" || slip != "no_slip" {
+    boundary(wall_model, #{ slip: slip });      // refused unless "adami"
+} else {
+    boundary(wall_model);
+}
 tank(-1.0, -0.5, 1.0, 0.3);                 // walls from the floor to 0.3 m above the surface
 fluid_block(-1.0, -0.5, 1.0, 0.0);          // calm water, hydrostatic
 
