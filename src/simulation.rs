@@ -580,7 +580,7 @@ impl Simulation {
             if let Some(i) = health::first_through_wall(ps, &faces, depth) {
                 return Err(Unstable {
                     reason: format!(
-                        "{} is {:.3e} m beyond the tank's walls (limit {depth:.3e} m) at {}",
+                        "{} is {:.3e} m deep in the tank's walls (limit {depth:.3e} m) at {}",
                         health::describe(ps, i),
                         faces.depth_in_walls(&ps.pos[i]),
                         self.when()

@@ -133,7 +133,7 @@ fn the_wall_bound_stops_a_particle_beyond_a_wall() {
     sim.particles.pos[i].y = -0.008;
     let err = sim.step(1.0).unwrap_err();
     assert!(
-        err.reason.contains("beyond the tank's walls"),
+        err.reason.contains("deep in the tank's walls"),
         "{}",
         err.reason
     );
