@@ -36,6 +36,12 @@ use std::f64::consts::PI;
 /// The finest spacing of contact points along an outline, in dx.
 const POINTS_PER_DX: f64 = 8.0;
 
+/// The gap (m) at which two surfaces touch at spacing `dx`: the film of
+/// fluid the particles cannot resolve, dx/2 (docs/method.md §4.3).
+pub fn film(dx: f64) -> f64 {
+    0.5 * dx
+}
+
 /// The contact model of a run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Contact {
@@ -210,7 +216,7 @@ impl Contact {
         Contact {
             stiffness: rho0 * c0 * c0 / dx,
             damping: rho0 * c0,
-            film: 0.5 * dx,
+            film: film(dx),
             points: bodies
                 .iter()
                 .map(|b| outline_points(&b.shape, dx))

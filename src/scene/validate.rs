@@ -145,7 +145,7 @@ impl Scene {
                 // A free body must start clear of the contact film
                 // (docs/method.md §4.3), or it starts pressed into a wall.
                 let free = crate::body::is_free(b.translation, b.rotation);
-                let film = 0.5 * self.dx;
+                let film = crate::contact::film(self.dx);
                 let gaps = [
                     ("floor", cy - hy - t.y0),
                     ("left wall", cx - hx - t.x0),
@@ -186,7 +186,7 @@ impl Scene {
                 // film (docs/method.md §4.3), or the two start pressed together.
                 let free = crate::body::is_free(a.translation, a.rotation)
                     || crate::body::is_free(b.translation, b.rotation);
-                let film = 0.5 * self.dx;
+                let film = crate::contact::film(self.dx);
                 if free && d - reach < film - 1e-9 * self.dx {
                     return Err(err(
                         a.line,
