@@ -1,35 +1,40 @@
-//! Which instructions the passes run on: the AVX2 path or the portable
-//! one, chosen once at start-up from what the CPU has.
+//! Which instructions the passes run on, and the lane types they compute
+//! with.
 //!
 //! The passes are written once (`crate::pipeline`). A pass evaluates a
-//! particle's neighbours `LANES` at a time, each of the `LANES` lanes
-//! summing its own share of the neighbours (`Partial`), and adds the
-//! lanes in a fixed order at the end: the lanes are independent, so the
-//! compiler can keep them in vector registers. `Path::run` compiles the
-//! same per-particle code a second time with AVX2 enabled and calls that
-//! copy on a CPU that has it; without it, or with `--isa portable`, the
-//! baseline x86-64 (or other target's) copy runs. The Gaussian's
-//! exponential, the largest cost of a pair (measured: 60 % of the
-//! continuity pass, 40 % of the momentum pass), is written for AVX2
-//! registers, `WIDTH` neighbours (two registers) at a time with their
-//! steps interleaved (measured 5-7 % faster on the continuity and
-//! momentum benches than one register at a time; four registers were no
-//! faster), with the very operations of the scalar `kernel::exp`, in
-//! the same order and without fused multiply-adds: the two paths give
-//! the same bits (`tests/lanes.rs`), so a result does not depend on the
-//! machine it ran on. (Fusing them was measured at most 8 % faster on
-//! the continuity pass, within noise on momentum, and moved the seed
-//! case's penetration depth by 1.1e-6 m at dx = 10 mm.) Results do not
-//! depend on the thread count on either path.
+//! particle's neighbours `LANES` at a time: the pair terms compute on
+//! [`F4`] and [`V4`], four numbers or vectors, one per neighbour, with
+//! each lane summing its own share of the neighbours ([`Summed`]); the
+//! lanes are added in a fixed order at the end. The lane types do, lane
+//! by lane, the very operations of the scalar code, so the compiler
+//! turns each into one vector instruction and each lane keeps the bits
+//! of scalar arithmetic. (Written as scalar pair functions called once
+//! per lane, the same passes were not vectorised by the compiler: the
+//! continuity and momentum passes ran 30 % and 35 % slower,
+//! `benches/passes.rs`, most of it in bounds tests of the gathers, which
+//! `neighbours::Indices` now does once per array.)
+//!
+//! `Path::run` compiles the same per-particle code a second time with
+//! AVX2 enabled and calls that copy on a CPU that has it; without it, or
+//! with `--isa portable`, the baseline x86-64 (or other target's) copy
+//! runs. The Gaussian's exponential, the largest arithmetic cost of a
+//! pair, is written for AVX2 registers with the very operations of the
+//! scalar `kernel::exp`, in the same order and without fused
+//! multiply-adds: the two paths give the same bits (`tests/lanes.rs`), so
+//! a result does not depend on the machine it ran on. (Fusing them was
+//! measured at most 8 % faster on the continuity pass, within noise on
+//! momentum, and moved the seed case's penetration depth by 1.1e-6 m at
+//! dx = 10 mm.) The exponential is taken one group of `LANES` at a time
+//! (two groups interleaved, which paid with scalar pair terms, measured
+//! 3-4 % slower once the terms were vectorised: their constants no longer
+//! fit in the registers). Results do not depend on the thread count on
+//! either path.
 
+use crate::dim::Vector;
 use std::sync::atomic::{AtomicU8, Ordering};
 
 /// Neighbours per group: four f64 fill one AVX2 register.
 pub const LANES: usize = 4;
-
-/// Neighbours whose kernel values are computed at once: several groups of
-/// `LANES`, so that their arithmetic chains interleave (`exp_avx2`).
-pub const WIDTH: usize = 8;
 
 /// An instruction-set path of the passes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -243,46 +248,269 @@ fn exp_avx2<const N: usize>(x: [f64; N]) -> [f64; N] {
     out
 }
 
-/// A partial sum over some of a particle's neighbours: the sums of the
-/// lanes add up to the sum over them all.
-pub trait Partial: Copy + Default {
-    fn add(&mut self, other: &Self);
+/// `LANES` f64, one per lane. Every operation is lane by lane and is the
+/// very operation the scalar code does on one f64 (no fused
+/// multiply-adds, no reordering), so each lane gets the bits the scalar
+/// arithmetic would: the type only tells the compiler that the four are
+/// independent, so that it keeps them in one vector register.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(32))]
+pub struct F4(pub [f64; LANES]);
+
+/// Applies `$op` to lanes 0 to 3 (written out: the compiler turns four
+/// independent operations into one vector instruction).
+macro_rules! lanewise {
+    (|$j:ident| $op:expr) => {{
+        F4([
+            {
+                let $j = 0;
+                $op
+            },
+            {
+                let $j = 1;
+                $op
+            },
+            {
+                let $j = 2;
+                $op
+            },
+            {
+                let $j = 3;
+                $op
+            },
+        ])
+    }};
 }
 
-impl Partial for () {
+impl F4 {
+    /// The same value in every lane.
     #[inline(always)]
-    fn add(&mut self, _other: &()) {}
-}
-
-impl Partial for f64 {
+    pub fn splat(v: f64) -> F4 {
+        F4([v; LANES])
+    }
+    /// `f(j)` in lane j.
     #[inline(always)]
-    fn add(&mut self, other: &f64) {
-        *self += other;
+    pub fn from_fn(f: impl Fn(usize) -> f64) -> F4 {
+        lanewise!(|j| f(j))
+    }
+    /// f64::min, lane by lane.
+    #[inline(always)]
+    pub fn min(self, o: F4) -> F4 {
+        lanewise!(|j| self.0[j].min(o.0[j]))
+    }
+    /// The lanes added in lane order: ((l0 + l1) + l2) + l3.
+    #[inline(always)]
+    pub fn total(self) -> f64 {
+        let l = self.0;
+        ((l[0] + l[1]) + l[2]) + l[3]
     }
 }
 
-impl Partial for crate::dim::Vector {
+macro_rules! f4_binary {
+    ($tr:ident, $f:ident, $op:tt, $tra:ident, $fa:ident) => {
+        impl std::ops::$tr for F4 {
+            type Output = F4;
+            #[inline(always)]
+            fn $f(self, o: F4) -> F4 {
+                lanewise!(|j| self.0[j] $op o.0[j])
+            }
+        }
+        impl std::ops::$tr<f64> for F4 {
+            type Output = F4;
+            #[inline(always)]
+            fn $f(self, o: f64) -> F4 {
+                lanewise!(|j| self.0[j] $op o)
+            }
+        }
+        impl std::ops::$tr<F4> for f64 {
+            type Output = F4;
+            #[inline(always)]
+            fn $f(self, o: F4) -> F4 {
+                lanewise!(|j| self $op o.0[j])
+            }
+        }
+        impl std::ops::$tra for F4 {
+            #[inline(always)]
+            fn $fa(&mut self, o: F4) {
+                *self = *self $op o;
+            }
+        }
+    };
+}
+f4_binary!(Add, add, +, AddAssign, add_assign);
+f4_binary!(Sub, sub, -, SubAssign, sub_assign);
+f4_binary!(Mul, mul, *, MulAssign, mul_assign);
+f4_binary!(Div, div, /, DivAssign, div_assign);
+
+impl std::ops::Neg for F4 {
+    type Output = F4;
     #[inline(always)]
-    fn add(&mut self, other: &Self) {
-        *self += other;
+    fn neg(self) -> F4 {
+        lanewise!(|j| -self.0[j])
     }
 }
 
-impl<A: Partial, B: Partial> Partial for (A, B) {
+/// `LANES` vectors, by component: lane j of `x` and `y` is one vector.
+/// The operations are those of `dim::Vector` (nalgebra's), component by
+/// component in the same order, so each lane gets its bits.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct V4 {
+    pub x: F4,
+    pub y: F4,
+}
+
+impl V4 {
+    /// The same vector in every lane.
     #[inline(always)]
-    fn add(&mut self, other: &Self) {
-        self.0.add(&other.0);
-        self.1.add(&other.1);
+    pub fn splat(v: Vector) -> V4 {
+        V4 {
+            x: F4::splat(v.x),
+            y: F4::splat(v.y),
+        }
+    }
+    /// The dot product, lane by lane (x x' + y y', as nalgebra's 2D dot).
+    #[inline(always)]
+    pub fn dot(&self, o: &V4) -> F4 {
+        self.x * o.x + self.y * o.y
+    }
+    /// |v|^2, lane by lane.
+    #[inline(always)]
+    pub fn norm_squared(&self) -> F4 {
+        self.dot(self)
+    }
+    /// Lane j as a vector.
+    #[inline(always)]
+    pub fn lane(&self, j: usize) -> Vector {
+        Vector::new(self.x.0[j], self.y.0[j])
+    }
+    /// The lanes added in lane order, component by component.
+    #[inline(always)]
+    pub fn total(self) -> Vector {
+        Vector::new(self.x.total(), self.y.total())
     }
 }
 
-/// The lanes' partial sums added in lane order (fixed: the result does
-/// not depend on the thread count).
-#[inline(always)]
-pub fn total<P: Partial>(lanes: [P; LANES]) -> P {
-    let mut t = lanes[0];
-    for l in &lanes[1..] {
-        t.add(l);
+impl std::ops::Add for V4 {
+    type Output = V4;
+    #[inline(always)]
+    fn add(self, o: V4) -> V4 {
+        V4 {
+            x: self.x + o.x,
+            y: self.y + o.y,
+        }
     }
-    t
+}
+
+impl std::ops::Sub for V4 {
+    type Output = V4;
+    #[inline(always)]
+    fn sub(self, o: V4) -> V4 {
+        V4 {
+            x: self.x - o.x,
+            y: self.y - o.y,
+        }
+    }
+}
+
+impl std::ops::AddAssign for V4 {
+    #[inline(always)]
+    fn add_assign(&mut self, o: V4) {
+        *self = *self + o;
+    }
+}
+
+/// A vector times a number in each lane.
+impl std::ops::Mul<F4> for V4 {
+    type Output = V4;
+    #[inline(always)]
+    fn mul(self, s: F4) -> V4 {
+        V4 {
+            x: self.x * s,
+            y: self.y * s,
+        }
+    }
+}
+
+/// A vector times a number in each lane.
+impl std::ops::Mul<F4> for &V4 {
+    type Output = V4;
+    #[inline(always)]
+    fn mul(self, s: F4) -> V4 {
+        *self * s
+    }
+}
+
+/// A per-particle value that a pass gathers for `LANES` neighbours at once
+/// (`neighbours::Indices::gather`), and the lanes it gathers into.
+pub trait Gather: Copy {
+    type Lanes;
+    /// The values of lanes 0 to 3, in lanes.
+    fn lanes(v: [Self; LANES]) -> Self::Lanes;
+}
+
+impl Gather for f64 {
+    type Lanes = F4;
+    #[inline(always)]
+    fn lanes(v: [f64; LANES]) -> F4 {
+        F4(v)
+    }
+}
+
+impl Gather for Vector {
+    type Lanes = V4;
+    #[inline(always)]
+    fn lanes(v: [Vector; LANES]) -> V4 {
+        V4 {
+            x: lanewise!(|j| v[j].x),
+            y: lanewise!(|j| v[j].y),
+        }
+    }
+}
+
+impl Gather for crate::particles::Kind {
+    type Lanes = [crate::particles::Kind; LANES];
+    #[inline(always)]
+    fn lanes(v: [Self; LANES]) -> Self::Lanes {
+        v
+    }
+}
+
+/// A sum over a particle's neighbours, kept in `LANES` partial sums
+/// (`Lanes`), one per lane, and added in lane order at the end (`total`):
+/// the result does not depend on the thread count.
+pub trait Summed: Copy + Default {
+    /// The partial sums, one per lane.
+    type Lanes: Copy + Default;
+    /// The lanes' sums added in lane order.
+    fn total(l: &Self::Lanes) -> Self;
+}
+
+impl Summed for () {
+    type Lanes = ();
+    #[inline(always)]
+    fn total(_l: &()) {}
+}
+
+impl Summed for f64 {
+    type Lanes = F4;
+    #[inline(always)]
+    fn total(l: &F4) -> f64 {
+        l.total()
+    }
+}
+
+impl Summed for Vector {
+    type Lanes = V4;
+    #[inline(always)]
+    fn total(l: &V4) -> Vector {
+        l.total()
+    }
+}
+
+impl<A: Summed, B: Summed> Summed for (A, B) {
+    type Lanes = (A::Lanes, B::Lanes);
+    #[inline(always)]
+    fn total(l: &Self::Lanes) -> Self {
+        (A::total(&l.0), B::total(&l.1))
+    }
 }

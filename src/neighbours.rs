@@ -18,7 +18,7 @@
 //! (`benches/step.rs` shows the cost per particle flat from 10k to 640k).
 
 use crate::dim::Vector;
-use crate::lanes::{LANES, WIDTH};
+use crate::lanes::{Gather, F4, LANES, V4};
 use std::ops::Range;
 
 /// The cell grid of one neighbour rebuild.
@@ -154,6 +154,106 @@ impl Grid {
         };
         [row(-1), row(0), row(1)]
     }
+}
+
+/// The neighbours b of a group, one per lane, as a list gives them: each
+/// is below the number of particles the list was built for (`bound`), so
+/// that a per-particle array of that length is read at them without a
+/// test per lane (a test per lane cost the continuity and momentum passes
+/// 28 % and 32 % of their time, `benches/passes.rs`).
+#[derive(Clone, Copy, Debug)]
+pub struct Indices {
+    b: [u32; LANES],
+    bound: usize,
+}
+
+impl Indices {
+    /// The neighbour of lane j.
+    #[inline(always)]
+    pub fn get(&self, j: usize) -> usize {
+        self.b[j] as usize
+    }
+
+    /// v[b] of each lane's neighbour b, in lanes. `v` must hold a value
+    /// for every particle of the list (it panics otherwise).
+    #[inline(always)]
+    pub fn gather<G: Gather>(&self, v: &[G]) -> G::Lanes {
+        assert!(
+            v.len() >= self.bound,
+            "a per-particle array shorter than the list"
+        );
+        G::lanes(std::array::from_fn(|j| {
+            // SAFETY: b[j] < bound (the list's invariant: `Neighbours`
+            // lists only particles below its length, and pads with the
+            // particle itself, below it too) and bound <= v.len().
+            unsafe { *v.get_unchecked(self.b[j] as usize) }
+        }))
+    }
+}
+
+/// `LANES` neighbours b of a particle a, one per lane, as
+/// `Neighbours::for_each_lanes` gives them.
+#[derive(Clone, Copy, Debug)]
+pub struct Group {
+    pub b: Indices,
+    /// r_ab = x_a - x_b and r_ab^2.
+    pub r_ab: V4,
+    pub r2: F4,
+    /// The kernel value or gradient factor the caller asked for.
+    pub g: F4,
+    /// 1 / (r_ab^2 + eta^2) if asked for, else zero.
+    pub inv_r2_eta2: F4,
+}
+
+/// One group of `for_each_lanes`: the first `len` of the neighbours `c`
+/// of the particle at `xa` (the rest pads the group), all below `n`,
+/// with `pos` holding at least `n` positions.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn group(
+    xa: Vector,
+    pos: &[Vector],
+    n: usize,
+    c: &[u32; LANES],
+    len: usize,
+    g: &impl Fn(&[f64; LANES]) -> [f64; LANES],
+    eta2: Option<f64>,
+    f: &mut impl FnMut(&Group),
+) {
+    // Scalar loads and differences, then lanes: the continuity and
+    // momentum passes measured 17 % and 20 % faster so than with the
+    // positions gathered into lanes first (`benches/passes.rs`).
+    let (mut rx, mut ry, mut r2) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+    for k in 0..LANES {
+        // SAFETY: c[k] < n <= pos.len() (the caller's contract).
+        let xb = unsafe { *pos.get_unchecked(c[k] as usize) };
+        rx[k] = xa.x - xb.x;
+        ry[k] = xa.y - xb.y;
+        r2[k] = rx[k] * rx[k] + ry[k] * ry[k];
+    }
+    let (b, r_ab, r2) = (
+        Indices { b: *c, bound: n },
+        V4 {
+            x: F4(rx),
+            y: F4(ry),
+        },
+        F4(r2),
+    );
+    let mut gv = F4(g(&r2.0));
+    for v in &mut gv.0[len..] {
+        *v = 0.0;
+    }
+    let inv_r2_eta2 = match eta2 {
+        Some(eta2) => 1.0 / (r2 + eta2),
+        None => F4::default(),
+    };
+    f(&Group {
+        b,
+        r_ab,
+        r2,
+        g: gv,
+        inv_r2_eta2,
+    });
 }
 
 /// Particles per block of the list (a power of two: a particle's block and
@@ -318,69 +418,46 @@ impl Neighbours {
     }
 
     /// As `for_each`, for a sum split in `LANES` partial sums: the
-    /// neighbours are taken `LANES` at a time, `g` (a kernel value or
-    /// gradient factor of r^2, `Kernel::grad_factor_lanes`) computed for
-    /// the group at once, and `f(j, b, r_ab, r2, g)` called for the
-    /// group's j-th neighbour with lane j; the last group, of fewer than
-    /// `LANES`, goes to lanes 0, 1, ... in order. A caller that keeps one
-    /// partial sum per lane and adds them in lane order (`lanes::total`)
-    /// gets a sum whose lanes are independent, so the compiler can keep
-    /// them in one vector register; it differs from `for_each_with`'s
-    /// sequential sum by round-off only, and does not depend on the
-    /// thread count.
+    /// neighbours are taken `LANES` at a time, in list order, as a
+    /// `Group` (the group's j-th neighbour in lane j) with `g` (a kernel
+    /// value or gradient factor of r^2, `Kernel::grad_factor_lanes`)
+    /// computed for the group at once, and `f(group)` called; the last
+    /// group, of fewer than `LANES`, fills lanes 0, 1,
+    /// ... in order and pads the rest with a itself (r = 0), with its
+    /// kernel value set to zero, which zeroes every term of those lanes
+    /// (each carries the kernel) and leaves the sums' bits as without
+    /// them. A caller that keeps one partial sum per lane and adds them
+    /// in lane order (`lanes::Summed`) gets a sum whose lanes are
+    /// independent, so that they are computed in one vector register; it
+    /// differs from `for_each_with`'s sequential sum by round-off only,
+    /// and does not depend on the thread count.
     ///
-    /// With `eta2` given, `f` also gets 1 / (r2 + eta2) as its last
-    /// argument, computed for the group at once (zero without).
+    /// With `eta2` given, the group also holds 1 / (r2 + eta2) (zero
+    /// without).
     #[inline(always)]
     pub fn for_each_lanes(
         &self,
         a: usize,
         pos: &[Vector],
-        g: impl Fn(&[f64; WIDTH]) -> [f64; WIDTH],
+        g: impl Fn(&[f64; LANES]) -> [f64; LANES],
         eta2: Option<f64>,
-        mut f: impl FnMut(usize, usize, Vector, f64, f64, f64),
+        mut f: impl FnMut(&Group),
     ) {
+        // Every index of the list, and a, are below n (`Indices`).
+        assert!(
+            a < self.n && pos.len() >= self.n,
+            "positions not those of the list"
+        );
         let xa = pos[a];
-        for w in self.of(a).chunks(WIDTH) {
-            // A window of `WIDTH` neighbours, as one array per coordinate
-            // (the lanes of vector registers); a short last window is
-            // padded with a itself (r = 0), whose kernel values are set to
-            // zero, which zeroes every term of those lanes (each carries
-            // the kernel) and leaves the sums' bits as without them.
-            let mut c = [a as u32; WIDTH];
-            c[..w.len()].copy_from_slice(w);
-            let (mut rx, mut ry, mut r2) = ([0.0; WIDTH], [0.0; WIDTH], [0.0; WIDTH]);
-            for k in 0..WIDTH {
-                let xb = pos[c[k] as usize];
-                rx[k] = xa.x - xb.x;
-                ry[k] = xa.y - xb.y;
-                r2[k] = rx[k] * rx[k] + ry[k] * ry[k];
-            }
-            let mut gv = g(&r2);
-            for v in &mut gv[w.len()..] {
-                *v = 0.0;
-            }
-            let mut inv = [0.0; WIDTH];
-            if let Some(eta2) = eta2 {
-                for k in 0..WIDTH {
-                    inv[k] = 1.0 / (r2[k] + eta2);
-                }
-            }
-            // The window's groups of `LANES`, each neighbour k to lane
-            // k % LANES: the lanes see the list's neighbours in order.
-            for i in 0..w.len().div_ceil(LANES) {
-                for j in 0..LANES {
-                    let k = LANES * i + j;
-                    f(
-                        j,
-                        c[k] as usize,
-                        Vector::new(rx[k], ry[k]),
-                        r2[k],
-                        gv[k],
-                        inv[k],
-                    );
-                }
-            }
+        let list = self.of(a);
+        let (full, rest) = list.as_chunks::<LANES>();
+        for c in full {
+            group(xa, pos, self.n, c, LANES, &g, eta2, &mut f);
+        }
+        if !rest.is_empty() {
+            let mut c = [a as u32; LANES];
+            c[..rest.len()].copy_from_slice(rest);
+            group(xa, pos, self.n, &c, rest.len(), &g, eta2, &mut f);
         }
     }
 

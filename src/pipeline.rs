@@ -30,9 +30,9 @@
 use crate::boundary;
 use crate::dim::Vector;
 use crate::kernel::{CubicSpline, Gaussian, Kernel, KernelKind, WendlandC2};
-use crate::lanes::{self, Isa, Path, LANES, WIDTH};
+use crate::lanes::{Isa, Path, Summed, F4, LANES, V4};
 use crate::model::Model;
-use crate::neighbours::Neighbours;
+use crate::neighbours::{Indices, Neighbours};
 use crate::particles::{Kind, Particles};
 use crate::physics::eos::Eos;
 use crate::physics::lans::Filtered;
@@ -333,7 +333,7 @@ impl Pipeline {
 }
 
 /// Whether any of `terms` reads V_b.
-fn reads_volume<Q, T: PairTerm<Q>>(_terms: &T) -> bool {
+fn reads_volume<Q: Summed, T: PairTerm<Q>>(_terms: &T) -> bool {
     T::READS_VOLUME
 }
 
@@ -396,53 +396,53 @@ fn density_rate_of<P: Path, K: Kernel, T: PairTerm<f64>>(
         nb,
         eta2,
         #[inline(always)]
-        |r2| k.grad_factor_lanes::<P, WIDTH>(r2),
+        |r2| k.grad_factor_lanes::<P, LANES>(r2),
         #[inline(always)]
-        |b, r_ab, g| (own.u - f.vel[b], r_ab * g, 0.0),
+        |b, r_ab, g| (V4::splat(own.u) - b.gather(f.vel), r_ab * g, F4::splat(0.0)),
     )
 }
 
 /// The sum over a's neighbours of `terms` (and what they add at the end,
 /// `PairTerm::finish`), `LANES` neighbours at a time
 /// (`Neighbours::for_each_lanes`), each lane with its own partial sum,
-/// the lanes added in order. `kernel` gives the kernel values of a group
+/// the lanes added in order. `kernel` gives the kernel values of a window
 /// from r^2, and `pair(b, r_ab, kernel value)` the pass's (u_ab, grad_a
-/// W_ab, W_ab) of a pair.
+/// W_ab, W_ab) of a group.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn sum_pairs<Q: lanes::Partial, T: PairTerm<Q>>(
+fn sum_pairs<Q: Summed, T: PairTerm<Q>>(
     terms: &T,
     f: &Fields,
     own: &Own,
     nb: &Neighbours,
     eta2: f64,
-    kernel: impl Fn(&[f64; WIDTH]) -> [f64; WIDTH],
-    pair: impl Fn(usize, Vector, f64) -> (Vector, Vector, f64),
+    kernel: impl Fn(&[f64; LANES]) -> [f64; LANES],
+    pair: impl Fn(&Indices, V4, F4) -> (V4, V4, F4),
 ) -> Q {
-    let mut q = [Q::default(); LANES];
-    let mut s = [T::Sum::default(); LANES];
+    let mut q = Q::Lanes::default();
+    let mut s = <T::Sum as Summed>::Lanes::default();
     nb.for_each_lanes(
         own.a,
         f.pos,
         kernel,
         T::READS_INV_R2.then_some(eta2),
         #[inline(always)]
-        |j, b, r_ab, r2, kv, inv_r2_eta2| {
-            let (u_ab, grad, w) = pair(b, r_ab, kv);
+        |g| {
+            let (u_ab, grad, w) = pair(&g.b, g.r_ab, g.g);
             let p = Pair {
-                b,
-                r_ab,
-                r2,
+                b: g.b,
+                r_ab: g.r_ab,
+                r2: g.r2,
                 u_ab,
                 grad,
                 w,
-                inv_r2_eta2,
+                inv_r2_eta2: g.inv_r2_eta2,
             };
-            terms.pair(f, own, &p, &mut q[j], &mut s[j]);
+            terms.pair(f, own, &p, &mut q, &mut s);
         },
     );
-    let mut q = lanes::total(q);
-    terms.finish(f, own, &mut q, lanes::total(s));
+    let mut q = Q::total(&q);
+    terms.finish(f, own, &mut q, T::Sum::total(&s));
     q
 }
 
@@ -494,9 +494,9 @@ fn filtered_of<P: Path, K: Kernel, T: PairTerm<Filtered>>(
         nb,
         eta2,
         #[inline(always)]
-        |r2| k.w_lanes::<P, WIDTH>(r2),
+        |r2| k.w_lanes::<P, LANES>(r2),
         #[inline(always)]
-        |_, _, w| (Vector::zeros(), Vector::zeros(), w),
+        |_, _, w| (V4::default(), V4::default(), w),
     )
 }
 
@@ -554,32 +554,35 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
     // A body particle feels only fluid: solids touch through
     // `crate::contact` (docs/method.md §4).
     let body_a = (f.kind[a] == Kind::Body) as i32 as f64;
-    let mut sum = [Vector::zeros(); LANES];
-    let mut s = [T::Sum::default(); LANES];
+    let (u_seen_a, body_a) = (V4::splat(u_seen), F4::splat(body_a));
+    let mut sum = V4::default();
+    let mut s = <T::Sum as Summed>::Lanes::default();
     nb.for_each_lanes(
         a,
         f.pos,
         #[inline(always)]
-        |r2| k.grad_factor_lanes::<P, WIDTH>(r2),
+        |r2| k.grad_factor_lanes::<P, LANES>(r2),
         T::READS_INV_R2.then_some(eta2),
         #[inline(always)]
-        |j, b, r_ab, r2, g, inv_r2_eta2| {
+        |g| {
             // Every term below carries grad W: zero for a body particle's
             // pair with a wall or body particle.
-            let keep = 1.0 - body_a * ((f.kind[b] != Kind::Fluid) as i32 as f64);
+            let kind = g.b.gather(f.kind);
+            let not_fluid_b = F4::from_fn(|j| (kind[j] != Kind::Fluid) as i32 as f64);
+            let keep = 1.0 - body_a * not_fluid_b;
             let p = Pair {
-                b,
-                r_ab,
-                r2,
-                u_ab: u_seen - f.vel_seen[b],
-                grad: r_ab * (keep * g),
-                w: 0.0,
-                inv_r2_eta2,
+                b: g.b,
+                r_ab: g.r_ab,
+                r2: g.r2,
+                u_ab: u_seen_a - g.b.gather(f.vel_seen),
+                grad: g.r_ab * (keep * g.g),
+                w: F4::splat(0.0),
+                inv_r2_eta2: g.inv_r2_eta2,
             };
-            terms.pair(f, &own, &p, &mut sum[j], &mut s[j]);
+            terms.pair(f, &own, &p, &mut sum, &mut s);
         },
     );
-    let mut sum = lanes::total(sum);
-    terms.finish(f, &own, &mut sum, lanes::total(s));
+    let mut sum = sum.total();
+    terms.finish(f, &own, &mut sum, T::Sum::total(&s));
     sum
 }

@@ -9,7 +9,7 @@
 mod common;
 
 use splashdown::kernel::{Gaussian, Kernel};
-use splashdown::lanes::{Avx2, Isa, Path, Portable, LANES, WIDTH};
+use splashdown::lanes::{Avx2, Isa, Path, Portable, LANES};
 use splashdown::simulation::Simulation;
 
 fn have_avx2() -> bool {
@@ -72,15 +72,16 @@ fn the_vector_gaussian_gives_the_scalar_bits() {
     // (clamped at -700 and 700), against the standard library's: within
     // 2 units in the last place.
     for i in 0..20_000 {
-        // A window of `WIDTH` values (several AVX2 registers at once, as
-        // the passes take them).
-        let x: [f64; WIDTH] = std::array::from_fn(|j| -40.0 + (i * WIDTH + j) as f64 * 5e-4);
+        // Two groups of `LANES` values (two AVX2 registers at once, which
+        // `Avx2::exp` interleaves; the passes take one group).
+        const N: usize = 2 * LANES;
+        let x: [f64; N] = std::array::from_fn(|j| -40.0 + (i * N + j) as f64 * 5e-4);
         let mut paths = vec![Portable::exp(x)];
         if have_avx2() {
             paths.push(Avx2::exp(x));
         }
         for e in paths {
-            for j in 0..WIDTH {
+            for j in 0..N {
                 assert_eq!(e[j].to_bits(), splashdown::kernel::exp(x[j]).to_bits());
                 let ulps = ((e[j] - x[j].exp()) / x[j].exp()).abs() / f64::EPSILON;
                 assert!(ulps <= 2.0, "exp({}): {ulps} ulp", x[j]);

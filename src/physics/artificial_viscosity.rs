@@ -5,8 +5,9 @@
 
 use super::{Fields, Own, Pair, PairTerm};
 use crate::dim::Vector;
+use crate::lanes::{F4, V4};
 
-/// Monaghan's (1992) artificial viscosity summand for one pair,
+/// Monaghan's (1992) artificial viscosity summand, for each pair of a group,
 /// -m_b Pi_ab grad_a W_ab with
 ///   Pi_ab = -alpha c h mu_ab / rho_bar_ab,  mu_ab = min(u_ab . r_ab, 0) / (r_ab^2 + eta2),
 /// rho_bar_ab = (rho_a + rho_b)/2: it acts only between approaching
@@ -15,15 +16,15 @@ use crate::dim::Vector;
 #[allow(clippy::too_many_arguments)]
 pub fn artificial_viscosity(
     alpha_c_h: f64,
-    m_b: f64,
+    m_b: F4,
     rho_a: f64,
-    rho_b: f64,
-    r_ab: &Vector,
-    inv_r2_eta2: f64,
-    grad_w: &Vector,
-    u_ab: &Vector,
-) -> Vector {
-    let mu_ab = u_ab.dot(r_ab).min(0.0) * inv_r2_eta2;
+    rho_b: F4,
+    r_ab: &V4,
+    inv_r2_eta2: F4,
+    grad_w: &V4,
+    u_ab: &V4,
+) -> V4 {
+    let mu_ab = u_ab.dot(r_ab).min(F4::splat(0.0)) * inv_r2_eta2;
     let pi_ab = -alpha_c_h * mu_ab * 2.0 / (rho_a + rho_b);
     grad_w * (-m_b * pi_ab)
 }
@@ -50,13 +51,13 @@ impl PairTerm<Vector> for ArtificialViscosity {
         out.push("artificial_viscosity");
     }
     #[inline(always)]
-    fn pair(&self, f: &Fields, a: &Own, p: &Pair, acc: &mut Vector, _s: &mut ()) {
+    fn pair(&self, f: &Fields, a: &Own, p: &Pair, acc: &mut V4, _s: &mut ()) {
         let b = p.b;
         *acc += artificial_viscosity(
             self.alpha_c_h,
-            f.mass[b],
+            b.gather(f.mass),
             a.rho,
-            f.rho[b],
+            b.gather(f.rho),
             &p.r_ab,
             p.inv_r2_eta2,
             &p.grad,

@@ -3,11 +3,11 @@
 //!   d rho_a / dt = sum_b m_b u_ab . grad_a W_ab
 
 use super::{Fields, Own, Pair, PairTerm};
-use crate::dim::Vector;
+use crate::lanes::{F4, V4};
 
-/// The summand of eq. 6 for one pair.
+/// The summand of eq. 6, for each pair of a group.
 #[inline(always)]
-pub fn density_rate(m_b: f64, u_ab: &Vector, grad_w: &Vector) -> f64 {
+pub fn density_rate(m_b: F4, u_ab: &V4, grad_w: &V4) -> F4 {
     m_b * u_ab.dot(grad_w)
 }
 
@@ -22,7 +22,7 @@ impl PairTerm<f64> for Continuity {
         out.push("continuity");
     }
     #[inline(always)]
-    fn pair(&self, f: &Fields, _a: &Own, p: &Pair, drho: &mut f64, _s: &mut ()) {
-        *drho += density_rate(f.mass[p.b], &p.u_ab, &p.grad);
+    fn pair(&self, f: &Fields, _a: &Own, p: &Pair, drho: &mut F4, _s: &mut ()) {
+        *drho += density_rate(p.b.gather(f.mass), &p.u_ab, &p.grad);
     }
 }

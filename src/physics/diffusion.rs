@@ -11,25 +11,25 @@
 
 use super::{Fields, Own, Pair, PairTerm};
 use crate::dim::Vector;
+use crate::lanes::{F4, V4};
 use crate::model::DiffusionScheme;
-use crate::particles::Kind;
 
-/// The summand for one pair, without delta h c: `hydro` is rho0/c^2 for
+/// The summand for each pair of a group, without delta h c: `hydro` is rho0/c^2 for
 /// Fourtakas and 0 for Molteni, `g` gravity, `inv_r2_eta2` the
 /// 1 / (r_ab^2 + eta^2) of psi_ab.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn density_diffusion(
-    v_b: f64,
+    v_b: F4,
     rho_a: f64,
-    rho_b: f64,
+    rho_b: F4,
     hydro: f64,
     g: &Vector,
-    r_ab: &Vector,
-    inv_r2_eta2: f64,
-    grad_w: &Vector,
-) -> f64 {
-    let dynamic = (rho_a - rho_b) - hydro * g.dot(r_ab);
+    r_ab: &V4,
+    inv_r2_eta2: F4,
+    grad_w: &V4,
+) -> F4 {
+    let dynamic = (rho_a - rho_b) - hydro * V4::splat(*g).dot(r_ab);
     2.0 * v_b * dynamic * r_ab.dot(grad_w) * inv_r2_eta2
 }
 
@@ -70,14 +70,13 @@ impl PairTerm<f64> for DensityDiffusion {
         });
     }
     #[inline(always)]
-    fn pair(&self, f: &Fields, a: &Own, p: &Pair, _drho: &mut f64, diff: &mut f64) {
+    fn pair(&self, f: &Fields, a: &Own, p: &Pair, _drho: &mut F4, diff: &mut F4) {
         let b = p.b;
-        let fluid_b = (f.kind[b] == Kind::Fluid) as i32 as f64;
-        *diff += fluid_b
+        *diff += p.fluid_b(f)
             * density_diffusion(
-                f.volume[b],
+                b.gather(f.volume),
                 a.rho,
-                f.rho[b],
+                b.gather(f.rho),
                 self.hydro,
                 &self.g,
                 &p.r_ab,

@@ -4,6 +4,7 @@
 
 use super::{Fields, Own, Pair, PairTerm};
 use crate::dim::Vector;
+use crate::lanes::V4;
 
 /// Gravity, g (m/s^2).
 #[derive(Clone, Copy, Debug)]
@@ -19,7 +20,7 @@ impl PairTerm<Vector> for Gravity {
         }
     }
     #[inline(always)]
-    fn pair(&self, _f: &Fields, _a: &Own, _p: &Pair, _acc: &mut Vector, _s: &mut ()) {}
+    fn pair(&self, _f: &Fields, _a: &Own, _p: &Pair, _acc: &mut V4, _s: &mut ()) {}
     #[inline(always)]
     fn finish(&self, _f: &Fields, a: &Own, acc: &mut Vector, _s: ()) {
         if a.fluid == 1.0 {

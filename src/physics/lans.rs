@@ -14,28 +14,29 @@
 
 use super::{Fields, Own, Pair, PairTerm};
 use crate::dim::Vector;
+use crate::lanes::{Summed, F4, V4};
 use crate::model::{Advect, Lans, LansForm};
 
-/// The filter summand of eq. 15 for one pair: V_b u_b W_ab, and the
-/// Shepard weight V_b W_ab.
+/// The filter summand of eq. 15, for each pair of a group: V_b u_b W_ab,
+/// and the Shepard weight V_b W_ab.
 #[inline(always)]
-pub fn filter(v_b: f64, u_b: &Vector, w: f64) -> (Vector, f64) {
+pub fn filter(v_b: F4, u_b: &V4, w: F4) -> (V4, F4) {
     let vw = v_b * w;
     (u_b * vw, vw)
 }
 
 /// The bracket of eq. 17 for a filtered velocity ubar seen from a particle
-/// moving at u_a: 1/2 |ubar|^2 - u_a . ubar.
+/// moving at u_a: 1/2 |ubar|^2 - u_a . ubar, in each lane.
 #[inline(always)]
-pub fn bracket(u_a: &Vector, ubar: &Vector) -> f64 {
-    0.5 * ubar.norm_squared() - u_a.dot(ubar)
+pub fn bracket(u_a: &Vector, ubar: &V4) -> F4 {
+    0.5 * ubar.norm_squared() - V4::splat(*u_a).dot(ubar)
 }
 
-/// The paper-form summand of eq. 17 for one pair, V_b [..]_b grad_a W_ab,
+/// The paper-form summand of eq. 17, for each pair of a group, V_b [..]_b grad_a W_ab,
 /// and the summand of the gradient of one, V_b grad_a W_ab, that the
 /// difference form subtracts (times [..]_a).
 #[inline(always)]
-pub fn term(v_b: f64, u_a: &Vector, ubar_b: &Vector, grad_w: &Vector) -> (Vector, Vector) {
+pub fn term(v_b: F4, u_a: &Vector, ubar_b: &V4, grad_w: &V4) -> (V4, V4) {
     let vg = grad_w * v_b;
     (vg * bracket(u_a, ubar_b), vg)
 }
@@ -53,15 +54,24 @@ pub struct Filtered {
     pub correction: Vector,
 }
 
-impl crate::lanes::Partial for Filtered {
-    /// The sums of eq. 15 add; ubar and the correction are set after the
-    /// neighbour sum (`finish`), so they add zeros here.
+/// The sums of eq. 15 in lanes (`Filtered`'s partial sums).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FilteredLanes {
+    pub sum: V4,
+    pub weight: F4,
+}
+
+impl Summed for Filtered {
+    /// The sums of eq. 15; ubar and the correction are set after the
+    /// neighbour sum (`finish`).
+    type Lanes = FilteredLanes;
     #[inline(always)]
-    fn add(&mut self, other: &Self) {
-        self.sum += other.sum;
-        self.weight += other.weight;
-        self.ubar += other.ubar;
-        self.correction += other.correction;
+    fn total(l: &FilteredLanes) -> Filtered {
+        Filtered {
+            sum: l.sum.total(),
+            weight: l.weight.total(),
+            ..Filtered::default()
+        }
     }
 }
 
@@ -99,8 +109,8 @@ impl PairTerm<Filtered> for Filter {
         }
     }
     #[inline(always)]
-    fn pair(&self, f: &Fields, _a: &Own, p: &Pair, q: &mut Filtered, _s: &mut ()) {
-        let (su, sw) = filter(f.volume[p.b], &f.vel[p.b], p.w);
+    fn pair(&self, f: &Fields, _a: &Own, p: &Pair, q: &mut FilteredLanes, _s: &mut ()) {
+        let (su, sw) = filter(p.b.gather(f.volume), &p.b.gather(f.vel), p.w);
         q.sum += su;
         q.weight += sw;
     }
@@ -149,14 +159,17 @@ impl PairTerm<Vector> for LansTerm {
         }
     }
     #[inline(always)]
-    fn pair(&self, f: &Fields, a: &Own, p: &Pair, _acc: &mut Vector, s: &mut (Vector, Vector)) {
-        let (t, one) = term(f.volume[p.b], &a.u, &f.ubar[p.b], &p.grad);
+    fn pair(&self, f: &Fields, a: &Own, p: &Pair, _acc: &mut V4, s: &mut (V4, V4)) {
+        let b = p.b;
+        let (t, one) = term(b.gather(f.volume), &a.u, &b.gather(f.ubar), &p.grad);
         s.0 += t;
         s.1 += one;
     }
     #[inline(always)]
     fn finish(&self, f: &Fields, a: &Own, acc: &mut Vector, s: (Vector, Vector)) {
         let (lans_sum, grad_one) = s;
-        *acc += lans_sum - grad_one * (self.difference * bracket(&a.u, &f.ubar[a.a]));
+        // [..]_a: the bracket's lanes all hold particle a's.
+        let bracket_a = bracket(&a.u, &V4::splat(f.ubar[a.a])).0[0];
+        *acc += lans_sum - grad_one * (self.difference * bracket_a);
     }
 }

@@ -9,15 +9,19 @@
 //! absent term, no dynamic dispatch.
 //!
 //! A pair function reads particle a's values from [`Own`] (gathered once
-//! per particle), the pair's geometry and kernel from [`Pair`] and b's
-//! values from [`Fields`] at index `p.b`; it is branch-free arithmetic on
-//! those values, so a pass can evaluate it for several neighbours at a
-//! time by gathering them into lanes.
+//! per particle), the geometry and kernel of a group of `LANES` pairs from
+//! [`Pair`], and b's values from [`Fields`] at the indices `p.b`, gathered
+//! into lanes (`Indices::gather`); it is branch-free arithmetic
+//! on those values, lane by lane, so the four neighbours are evaluated at
+//! once in vector registers, each lane with the bits of the scalar
+//! arithmetic.
 //!
 //! Adding a term: one new file here with its type and `PairTerm` impl, and
 //! one line in `scheme.rs` where the scheme is assembled.
 
 use crate::dim::Vector;
+use crate::lanes::{Summed, F4, V4};
+use crate::neighbours::Indices;
 use crate::particles::Kind;
 
 pub mod artificial_viscosity;
@@ -72,56 +76,77 @@ pub fn eta2(h: f64) -> f64 {
     0.01 * h * h
 }
 
-/// One neighbour pair (a, b) as a pass sees it.
+/// `LANES` neighbour pairs (a, b_0), ..., (a, b_3) as a pass sees them,
+/// one per lane (`crate::lanes`): a pair function computes its summand
+/// for the four at once, lane by lane.
 #[derive(Clone, Copy, Debug)]
 pub struct Pair {
-    pub b: usize,
+    /// The neighbour b of each lane.
+    pub b: Indices,
     /// r_ab = r_a - r_b and its square.
-    pub r_ab: Vector,
-    pub r2: f64,
+    pub r_ab: V4,
+    pub r2: F4,
     /// u_ab = u_a - u_b (in the momentum pass, with the velocities the
     /// viscous terms see, `Fields::vel_seen`).
-    pub u_ab: Vector,
+    pub u_ab: V4,
     /// grad_a W_ab (the momentum pass zeroes it for a body-body pair).
-    pub grad: Vector,
+    pub grad: V4,
     /// W_ab (the filter pass; zero in the others).
-    pub w: f64,
+    pub w: F4,
     /// 1 / (r_ab^2 + eta^2), eta^2 = 0.01 h^2 (`eta2`), where one of the
     /// pass's terms reads it (`PairTerm::READS_INV_R2`; zero otherwise):
     /// computed for a group of neighbours at once, so that no term
     /// divides per pair.
-    pub inv_r2_eta2: f64,
+    pub inv_r2_eta2: F4,
+}
+
+impl Pair {
+    /// 1 in the lanes whose b is a fluid particle, 0 in the others (a
+    /// multiplier, not a branch).
+    #[inline(always)]
+    pub fn fluid_b(&self, f: &Fields) -> F4 {
+        let kind = self.b.gather(f.kind);
+        F4::from_fn(|j| (kind[j] == Kind::Fluid) as i32 as f64)
+    }
 }
 
 /// A term of a pass that accumulates a `Q` per particle (the density rate
 /// f64, the acceleration `Vector`, the filter's output).
-pub trait PairTerm<Q>: Copy + Send + Sync {
+pub trait PairTerm<Q: Summed>: Copy + Send + Sync {
     /// What the term sums apart from Q over the neighbours (`()` if it adds
     /// straight into Q), for `finish` to combine.
-    type Sum: crate::lanes::Partial;
+    type Sum: Summed;
     /// Whether the term reads V_b = m_b / rho_b (the pass refreshes it).
     const READS_VOLUME: bool = false;
     /// Whether the term reads `Pair::inv_r2_eta2` (the pass computes it).
     const READS_INV_R2: bool = false;
     /// The names the term reports in `summary.json` `terms`.
     fn names(&self, out: &mut Vec<&'static str>);
-    /// The pair's summand.
-    fn pair(&self, f: &Fields, a: &Own, p: &Pair, q: &mut Q, s: &mut Self::Sum);
+    /// The summands of a group of pairs, each added to its lane of the
+    /// partial sums.
+    fn pair(
+        &self,
+        f: &Fields,
+        a: &Own,
+        p: &Pair,
+        q: &mut Q::Lanes,
+        s: &mut <Self::Sum as Summed>::Lanes,
+    );
     /// After the neighbour sum: what the term adds to Q from its own sum.
     #[inline(always)]
     fn finish(&self, _f: &Fields, _a: &Own, _q: &mut Q, _s: Self::Sum) {}
 }
 
 /// No term.
-impl<Q> PairTerm<Q> for () {
+impl<Q: Summed> PairTerm<Q> for () {
     type Sum = ();
     fn names(&self, _out: &mut Vec<&'static str>) {}
     #[inline(always)]
-    fn pair(&self, _f: &Fields, _a: &Own, _p: &Pair, _q: &mut Q, _s: &mut ()) {}
+    fn pair(&self, _f: &Fields, _a: &Own, _p: &Pair, _q: &mut Q::Lanes, _s: &mut ()) {}
 }
 
 /// Two terms, in order: A's summand is added before B's, A finishes first.
-impl<Q, A: PairTerm<Q>, B: PairTerm<Q>> PairTerm<Q> for (A, B) {
+impl<Q: Summed, A: PairTerm<Q>, B: PairTerm<Q>> PairTerm<Q> for (A, B) {
     type Sum = (A::Sum, B::Sum);
     const READS_VOLUME: bool = A::READS_VOLUME || B::READS_VOLUME;
     const READS_INV_R2: bool = A::READS_INV_R2 || B::READS_INV_R2;
@@ -130,7 +155,14 @@ impl<Q, A: PairTerm<Q>, B: PairTerm<Q>> PairTerm<Q> for (A, B) {
         self.1.names(out);
     }
     #[inline(always)]
-    fn pair(&self, f: &Fields, a: &Own, p: &Pair, q: &mut Q, s: &mut Self::Sum) {
+    fn pair(
+        &self,
+        f: &Fields,
+        a: &Own,
+        p: &Pair,
+        q: &mut Q::Lanes,
+        s: &mut <Self::Sum as Summed>::Lanes,
+    ) {
         self.0.pair(f, a, p, q, &mut s.0);
         self.1.pair(f, a, p, q, &mut s.1);
     }

@@ -5,11 +5,13 @@
 
 use super::{Fields, Own, Pair, PairTerm};
 use crate::dim::Vector;
+use crate::lanes::{F4, V4};
 
-/// The pressure summand of eq. 7 for one pair: -m_b (P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab.
-/// `pa_rho2` and `pb_rho2` are P/rho^2 of each particle.
+/// The pressure summand of eq. 7, for each pair of a group:
+/// -m_b (P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab. `pa_rho2` and `pb_rho2`
+/// are P/rho^2 of each particle.
 #[inline(always)]
-pub fn pressure(m_b: f64, pa_rho2: f64, pb_rho2: f64, grad_w: &Vector) -> Vector {
+pub fn pressure(m_b: F4, pa_rho2: f64, pb_rho2: F4, grad_w: &V4) -> V4 {
     grad_w * (-m_b * (pa_rho2 + pb_rho2))
 }
 
@@ -23,7 +25,8 @@ impl PairTerm<Vector> for Pressure {
         out.push("pressure");
     }
     #[inline(always)]
-    fn pair(&self, f: &Fields, a: &Own, p: &Pair, acc: &mut Vector, _s: &mut ()) {
-        *acc += pressure(f.mass[p.b], a.p_rho2, f.p_rho2[p.b], &p.grad);
+    fn pair(&self, f: &Fields, a: &Own, p: &Pair, acc: &mut V4, _s: &mut ()) {
+        let (m_b, pb_rho2) = (p.b.gather(f.mass), p.b.gather(f.p_rho2));
+        *acc += pressure(m_b, a.p_rho2, pb_rho2, &p.grad);
     }
 }

@@ -5,21 +5,22 @@
 
 use super::{Fields, Own, Pair, PairTerm};
 use crate::dim::Vector;
+use crate::lanes::{F4, V4};
 
-/// The viscous summand of eq. 7 for one pair,
+/// The viscous summand of eq. 7, for each pair of a group,
 /// 2 mu m_b (r_ab . grad_a W_ab) / (rho_a rho_b (r_ab^2 + eta^2)) u_ab,
 /// written with V_b = m_b / rho_b, 1 / rho_a and 1 / (r_ab^2 + eta^2),
 /// eta^2 = 0.01 h^2 keeping it finite as r_ab -> 0.
 #[inline(always)]
 pub fn viscosity(
     mu: f64,
-    v_b: f64,
+    v_b: F4,
     inv_rho_a: f64,
-    r_ab: &Vector,
-    inv_r2_eta2: f64,
-    grad_w: &Vector,
-    u_ab: &Vector,
-) -> Vector {
+    r_ab: &V4,
+    inv_r2_eta2: F4,
+    grad_w: &V4,
+    u_ab: &V4,
+) -> V4 {
     u_ab * (2.0 * mu * v_b * r_ab.dot(grad_w) * inv_r2_eta2 * inv_rho_a)
 }
 
@@ -45,10 +46,10 @@ impl PairTerm<Vector> for Viscosity {
         out.push("viscosity");
     }
     #[inline(always)]
-    fn pair(&self, f: &Fields, a: &Own, p: &Pair, acc: &mut Vector, _s: &mut ()) {
+    fn pair(&self, f: &Fields, a: &Own, p: &Pair, acc: &mut V4, _s: &mut ()) {
         *acc += viscosity(
             self.mu,
-            f.volume[p.b],
+            p.b.gather(f.volume),
             a.inv_rho,
             &p.r_ab,
             p.inv_r2_eta2,

@@ -6,14 +6,15 @@
 //!
 //! a term of the filter pass that adds to the drift correction.
 
-use super::lans::Filtered;
+use super::lans::FilteredLanes;
 use super::{Fields, Own, Pair, PairTerm};
 use crate::dim::Vector;
+use crate::lanes::{F4, V4};
 
-/// XSPH summand for one pair, without its epsilon:
+/// XSPH summand for each pair of a group, without its epsilon:
 /// m_b / rho_bar_ab (u_b - u_a) W_ab, rho_bar_ab = (rho_a + rho_b)/2.
 #[inline(always)]
-pub fn xsph(m_b: f64, rho_a: f64, rho_b: f64, u_ba: &Vector, w: f64) -> Vector {
+pub fn xsph(m_b: F4, rho_a: f64, rho_b: F4, u_ba: &V4, w: F4) -> V4 {
     u_ba * (2.0 * m_b * w / (rho_a + rho_b))
 }
 
@@ -23,18 +24,19 @@ pub struct Xsph {
     pub epsilon: f64,
 }
 
-impl PairTerm<Filtered> for Xsph {
+impl PairTerm<super::lans::Filtered> for Xsph {
     type Sum = Vector;
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("xsph");
     }
     #[inline(always)]
-    fn pair(&self, f: &Fields, a: &Own, p: &Pair, _q: &mut Filtered, s: &mut Vector) {
+    fn pair(&self, f: &Fields, a: &Own, p: &Pair, _q: &mut FilteredLanes, s: &mut V4) {
         let b = p.b;
-        *s += xsph(f.mass[b], a.rho, f.rho[b], &(f.vel[b] - a.u), p.w);
+        let u_ba = b.gather(f.vel) - V4::splat(a.u);
+        *s += xsph(b.gather(f.mass), a.rho, b.gather(f.rho), &u_ba, p.w);
     }
     #[inline(always)]
-    fn finish(&self, _f: &Fields, _a: &Own, q: &mut Filtered, s: Vector) {
+    fn finish(&self, _f: &Fields, _a: &Own, q: &mut super::lans::Filtered, s: Vector) {
         q.correction += s * self.epsilon;
     }
 }
