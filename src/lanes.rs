@@ -10,9 +10,9 @@
 //! turns each into one vector instruction and each lane keeps the bits
 //! of scalar arithmetic. (Written as scalar pair functions called once
 //! per lane, the same passes were not vectorised by the compiler: the
-//! continuity and momentum passes ran 30 % and 35 % slower,
-//! `benches/passes.rs`, most of it in bounds tests of the gathers, which
-//! `neighbours::Indices` now does once per array.)
+//! continuity and momentum passes took 1.4 and 1.6 times as long at 40k
+//! particles, `benches/passes.rs`, most of the difference in bounds tests
+//! of the gathers, which `neighbours::Indices` now does once per array.)
 //!
 //! `Path::run` compiles the same per-particle code a second time with
 //! AVX2 enabled and calls that copy on a CPU that has it; without it, or
