@@ -378,11 +378,6 @@ impl V4 {
     pub fn norm_squared(&self) -> F4 {
         self.dot(self)
     }
-    /// Lane j as a vector.
-    #[inline(always)]
-    pub fn lane(&self, j: usize) -> Vector {
-        Vector::new(self.x.0[j], self.y.0[j])
-    }
     /// The lanes added in lane order, component by component.
     #[inline(always)]
     pub fn total(self) -> Vector {

@@ -168,10 +168,12 @@ pub struct Indices {
 }
 
 impl Indices {
-    /// The neighbour of lane j.
+    /// 1 in the lanes whose neighbour is a fluid particle, 0 in the
+    /// others (a multiplier, not a branch).
     #[inline(always)]
-    pub fn get(&self, j: usize) -> usize {
-        self.b[j] as usize
+    pub fn fluid(&self, kind: &[crate::particles::Kind]) -> F4 {
+        let kind = self.gather(kind);
+        F4::from_fn(|j| (kind[j] == crate::particles::Kind::Fluid) as i32 as f64)
     }
 
     /// v[b] of each lane's neighbour b, in lanes. `v` must hold a value

@@ -567,9 +567,7 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
         |g| {
             // Every term below carries grad W: zero for a body particle's
             // pair with a wall or body particle.
-            let kind = g.b.gather(f.kind);
-            let not_fluid_b = F4::from_fn(|j| (kind[j] != Kind::Fluid) as i32 as f64);
-            let keep = 1.0 - body_a * not_fluid_b;
+            let keep = 1.0 - body_a * (1.0 - g.b.fluid(f.kind));
             let p = Pair {
                 b: g.b,
                 r_ab: g.r_ab,

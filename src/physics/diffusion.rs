@@ -72,7 +72,7 @@ impl PairTerm<f64> for DensityDiffusion {
     #[inline(always)]
     fn pair(&self, f: &Fields, a: &Own, p: &Pair, _drho: &mut F4, diff: &mut F4) {
         let b = p.b;
-        *diff += p.fluid_b(f)
+        *diff += b.fluid(f.kind)
             * density_diffusion(
                 b.gather(f.volume),
                 a.rho,

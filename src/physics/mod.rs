@@ -100,16 +100,6 @@ pub struct Pair {
     pub inv_r2_eta2: F4,
 }
 
-impl Pair {
-    /// 1 in the lanes whose b is a fluid particle, 0 in the others (a
-    /// multiplier, not a branch).
-    #[inline(always)]
-    pub fn fluid_b(&self, f: &Fields) -> F4 {
-        let kind = self.b.gather(f.kind);
-        F4::from_fn(|j| (kind[j] == Kind::Fluid) as i32 as f64)
-    }
-}
-
 /// A term of a pass that accumulates a `Q` per particle (the density rate
 /// f64, the acceleration `Vector`, the filter's output).
 pub trait PairTerm<Q: Summed>: Copy + Send + Sync {
