@@ -12,7 +12,10 @@ pub trait Kernel: Copy + Send + Sync {
     /// W(r): the kernel value at distance r >= 0.
     fn w(&self, r: f64) -> f64;
     /// dW/dr at distance r >= 0 (zero at r = 0).
-    fn dw_dr(&self, r: f64) -> f64;
+    #[inline(always)]
+    fn dw_dr(&self, r: f64) -> f64 {
+        r * self.grad_factor(r)
+    }
     /// The radius beyond which the kernel is zero (or cut off).
     fn support(&self) -> f64;
     /// The smoothing length h.
@@ -162,10 +165,6 @@ impl Kernel for Gaussian {
         self.norm * (-(r * r) * self.inv_h2).exp()
     }
     #[inline(always)]
-    fn dw_dr(&self, r: f64) -> f64 {
-        r * self.grad_factor(r)
-    }
-    #[inline(always)]
     fn grad_factor(&self, r: f64) -> f64 {
         // d/dr exp(-r^2/h^2) = -2 r / h^2 exp(-r^2/h^2); the cut is left to the
         // neighbour search (pairs beyond 3h are never visited) but kept here
@@ -209,21 +208,36 @@ impl Kernel for Gaussian {
     }
 }
 
-/// Wendland C2 kernel (Wendland 1995), support 2h, 2D normalisation 7/(4 pi h^2):
-/// W = 7/(4 pi h^2) (1 - q/2)^4 (2q + 1), q = r/h.
+/// The smoothing length h, 1/h and the 2D normalisation
+/// sigma = num / (den pi h^2) of a compact kernel.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct WendlandC2 {
+struct Scale {
     h: f64,
     inv_h: f64,
     norm: f64,
 }
 
+impl Scale {
+    fn new(h: f64, num: f64, den: f64) -> Self {
+        Scale {
+            h,
+            inv_h: 1.0 / h,
+            norm: num / (den * PI * h * h),
+        }
+    }
+}
+
+/// Wendland C2 kernel (Wendland 1995), support 2h, 2D normalisation 7/(4 pi h^2):
+/// W = 7/(4 pi h^2) (1 - q/2)^4 (2q + 1), q = r/h.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WendlandC2 {
+    s: Scale,
+}
+
 impl WendlandC2 {
     pub fn new(h: f64) -> Self {
         WendlandC2 {
-            h,
-            inv_h: 1.0 / h,
-            norm: 7.0 / (4.0 * PI * h * h),
+            s: Scale::new(h, 7.0, 4.0),
         }
     }
 }
@@ -231,26 +245,22 @@ impl WendlandC2 {
 impl Kernel for WendlandC2 {
     #[inline(always)]
     fn w(&self, r: f64) -> f64 {
-        let q = r * self.inv_h;
+        let q = r * self.s.inv_h;
         let t = (1.0 - 0.5 * q).max(0.0);
-        self.norm * t * t * t * t * (2.0 * q + 1.0)
-    }
-    #[inline(always)]
-    fn dw_dr(&self, r: f64) -> f64 {
-        r * self.grad_factor(r)
+        self.s.norm * t * t * t * t * (2.0 * q + 1.0)
     }
     #[inline(always)]
     fn grad_factor(&self, r: f64) -> f64 {
         // dW/dq = -5 q (1 - q/2)^3, so (dW/dr)/r = -5 (1 - q/2)^3 / h^2.
-        let q = r * self.inv_h;
+        let q = r * self.s.inv_h;
         let t = (1.0 - 0.5 * q).max(0.0);
-        -5.0 * self.norm * t * t * t * self.inv_h * self.inv_h
+        -5.0 * self.s.norm * t * t * t * self.s.inv_h * self.s.inv_h
     }
     fn support(&self) -> f64 {
-        2.0 * self.h
+        2.0 * self.s.h
     }
     fn h(&self) -> f64 {
-        self.h
+        self.s.h
     }
 }
 
@@ -259,17 +269,13 @@ impl Kernel for WendlandC2 {
 /// sigma (2 - q)^3 / 4 for 1 <= q < 2.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CubicSpline {
-    h: f64,
-    inv_h: f64,
-    norm: f64,
+    s: Scale,
 }
 
 impl CubicSpline {
     pub fn new(h: f64) -> Self {
         CubicSpline {
-            h,
-            inv_h: 1.0 / h,
-            norm: 10.0 / (7.0 * PI * h * h),
+            s: Scale::new(h, 10.0, 7.0),
         }
     }
 }
@@ -277,35 +283,79 @@ impl CubicSpline {
 impl Kernel for CubicSpline {
     #[inline(always)]
     fn w(&self, r: f64) -> f64 {
-        let q = r * self.inv_h;
+        let q = r * self.s.inv_h;
         let outer = (2.0 - q).max(0.0);
         let inner = (1.0 - q).max(0.0);
         // (2-q)^3/4 - (1-q)^3 equals 1 - 3/2 q^2 + 3/4 q^3 for q < 1.
-        self.norm * (0.25 * outer * outer * outer - inner * inner * inner)
-    }
-    #[inline(always)]
-    fn dw_dr(&self, r: f64) -> f64 {
-        r * self.grad_factor(r)
+        self.s.norm * (0.25 * outer * outer * outer - inner * inner * inner)
     }
     #[inline(always)]
     fn grad_factor(&self, r: f64) -> f64 {
         // dW/dq = -3/4 (2-q)^2 + 3 (1-q)^2 (each bracket clipped at 0), and
         // for q < 1 this is -3q + 9/4 q^2, which vanishes like q at the centre.
-        let q = r * self.inv_h;
+        let q = r * self.s.inv_h;
         let outer = (2.0 - q).max(0.0);
         let inner = (1.0 - q).max(0.0);
         let dw_dq = -0.75 * outer * outer + 3.0 * inner * inner;
         if q < 1e-12 {
             // limit of (dW/dq)/q as q -> 0 is -3
-            return -3.0 * self.norm * self.inv_h * self.inv_h;
+            return -3.0 * self.s.norm * self.s.inv_h * self.s.inv_h;
         }
-        self.norm * dw_dq / q * self.inv_h * self.inv_h
+        self.s.norm * dw_dq / q * self.s.inv_h * self.s.inv_h
     }
     fn support(&self) -> f64 {
-        2.0 * self.h
+        2.0 * self.s.h
     }
     fn h(&self) -> f64 {
-        self.h
+        self.s.h
+    }
+}
+
+/// Quintic spline kernel (Morris, Fox & Zhu 1997), support 3h, 2D
+/// normalisation sigma = 7/(478 pi h^2):
+/// W = sigma [(3 - q)^5 - 6 (2 - q)^5 + 15 (1 - q)^5], each bracket
+/// clipped at zero (docs/method.md eq. 1.5). The kernel of the public PySPH
+/// water-entry script the project compares with, at h = dx.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QuinticSpline {
+    s: Scale,
+}
+
+impl QuinticSpline {
+    pub fn new(h: f64) -> Self {
+        QuinticSpline {
+            s: Scale::new(h, 7.0, 478.0),
+        }
+    }
+}
+
+impl Kernel for QuinticSpline {
+    #[inline(always)]
+    fn w(&self, r: f64) -> f64 {
+        let q = r * self.s.inv_h;
+        let (t3, t2, t1) = ((3.0 - q).max(0.0), (2.0 - q).max(0.0), (1.0 - q).max(0.0));
+        let p5 = |t: f64| t * t * t * t * t;
+        self.s.norm * (p5(t3) - 6.0 * p5(t2) + 15.0 * p5(t1))
+    }
+    #[inline(always)]
+    fn grad_factor(&self, r: f64) -> f64 {
+        // dW/dq = -5 sigma [(3-q)^4 - 6 (2-q)^4 + 15 (1-q)^4]. For q < 1 the
+        // brackets sum to sigma (-120 q + 120 q^3 - 50 q^4), so (dW/dq)/q is
+        // written as that polynomial there (finite at q = 0, no cancellation);
+        // beyond, the brackets divided by q.
+        let q = r * self.s.inv_h;
+        let (t3, t2) = ((3.0 - q).max(0.0), (2.0 - q).max(0.0));
+        let p4 = |t: f64| t * t * t * t;
+        let inner = -120.0 + q * q * (120.0 - 50.0 * q);
+        let outer = -5.0 * (p4(t3) - 6.0 * p4(t2)) / q.max(1.0);
+        let dw_dq_over_q = if q < 1.0 { inner } else { outer };
+        self.s.norm * dw_dq_over_q * self.s.inv_h * self.s.inv_h
+    }
+    fn support(&self) -> f64 {
+        3.0 * self.s.h
+    }
+    fn h(&self) -> f64 {
+        self.s.h
     }
 }
 
@@ -316,17 +366,20 @@ pub enum KernelKind {
     Gaussian,
     WendlandC2,
     CubicSpline,
+    QuinticSpline,
 }
 
 impl KernelKind {
     /// The names scripts use.
-    pub const NAMES: [&'static str; 3] = ["gaussian", "wendland_c2", "cubic_spline"];
+    pub const NAMES: [&'static str; 4] =
+        ["gaussian", "wendland_c2", "cubic_spline", "quintic_spline"];
 
     pub fn from_name(name: &str) -> Option<Self> {
         match name {
             "gaussian" => Some(KernelKind::Gaussian),
             "wendland_c2" | "wendland" => Some(KernelKind::WendlandC2),
             "cubic_spline" | "cubic" => Some(KernelKind::CubicSpline),
+            "quintic_spline" | "quintic" => Some(KernelKind::QuinticSpline),
             _ => None,
         }
     }
@@ -336,6 +389,7 @@ impl KernelKind {
             KernelKind::Gaussian => "gaussian",
             KernelKind::WendlandC2 => "wendland_c2",
             KernelKind::CubicSpline => "cubic_spline",
+            KernelKind::QuinticSpline => "quintic_spline",
         }
     }
 
@@ -344,6 +398,7 @@ impl KernelKind {
         match self {
             KernelKind::Gaussian => Gaussian::CUTOFF,
             KernelKind::WendlandC2 | KernelKind::CubicSpline => 2.0,
+            KernelKind::QuinticSpline => 3.0,
         }
     }
 }
@@ -394,6 +449,7 @@ impl KernelKind {
             KernelKind::Gaussian => Gaussian::new(h).w(r),
             KernelKind::WendlandC2 => WendlandC2::new(h).w(r),
             KernelKind::CubicSpline => CubicSpline::new(h).w(r),
+            KernelKind::QuinticSpline => QuinticSpline::new(h).w(r),
         }
     }
 }

@@ -29,7 +29,7 @@
 
 use crate::boundary;
 use crate::dim::Vector;
-use crate::kernel::{CubicSpline, Gaussian, Kernel, KernelKind, WendlandC2};
+use crate::kernel::{CubicSpline, Gaussian, Kernel, KernelKind, QuinticSpline, WendlandC2};
 use crate::lanes::{Isa, Path, Summed, F4, LANES, V4};
 use crate::model::Model;
 use crate::neighbours::{Indices, Neighbours};
@@ -58,6 +58,10 @@ macro_rules! with_kernel {
             }
             KernelKind::CubicSpline => {
                 let $k = CubicSpline::new($pl.h);
+                $body
+            }
+            KernelKind::QuinticSpline => {
+                let $k = QuinticSpline::new($pl.h);
                 $body
             }
         }

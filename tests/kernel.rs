@@ -2,7 +2,7 @@
 //! the gradient's consistency on a lattice.
 
 use splashdown::dim::Vector;
-use splashdown::kernel::{CubicSpline, Gaussian, Kernel, WendlandC2};
+use splashdown::kernel::{CubicSpline, Gaussian, Kernel, QuinticSpline, WendlandC2};
 
 /// 2 pi int_0^R W(r) r dr by Simpson's rule.
 fn radial_integral<K: Kernel>(k: &K) -> f64 {
@@ -42,6 +42,7 @@ fn continuum_normalisation() {
     assert!((radial_integral(&g) - expected_gaussian).abs() < 1e-9);
     assert!((radial_integral(&w) - 1.0).abs() < 1e-9);
     assert!((radial_integral(&c) - 1.0).abs() < 1e-9);
+    assert!((radial_integral(&QuinticSpline::new(0.37)) - 1.0).abs() < 1e-9);
 }
 
 #[test]
@@ -61,21 +62,28 @@ fn lattice_normalisation() {
     assert!((sg - 1.0).abs() < 3e-4, "gaussian lattice sum {sg}");
     assert!((sw - 1.0).abs() < 2e-2, "wendland lattice sum {sw}");
     assert!((sc - 1.0).abs() < 2e-2, "cubic spline lattice sum {sc}");
+    // The quintic spline at h = dx (its usual ratio, support 3 dx): 6e-5 off.
+    let q = QuinticSpline::new(dx);
+    let sq = sum(&|r| q.w(r), &lattice(&q, dx));
+    assert!((sq - 1.0).abs() < 2e-4, "quintic spline lattice sum {sq}");
 }
 
 #[test]
 fn derivative_matches_finite_difference() {
     let h = 0.02;
     let (g, w, c) = kernels(h);
-    let ks: [&dyn Fn(f64) -> (f64, f64); 3] =
-        [&|r| (g.w(r), g.dw_dr(r)), &|r| (w.w(r), w.dw_dr(r)), &|r| {
-            (c.w(r), c.dw_dr(r))
-        }];
+    let q = QuinticSpline::new(h);
+    let ks: [&dyn Fn(f64) -> (f64, f64); 4] = [
+        &|r| (g.w(r), g.dw_dr(r)),
+        &|r| (w.w(r), w.dw_dr(r)),
+        &|r| (c.w(r), c.dw_dr(r)),
+        &|r| (q.w(r), q.dw_dr(r)),
+    ];
     for k in ks {
         for i in 1..59 {
             let r = i as f64 * h / 20.0; // up to 2.95 h, inside every support but the cut
             if (r - h).abs() < 1e-3 * h || (r - 2.0 * h).abs() < 0.06 * h {
-                continue; // the cubic spline's and compact kernels' joints
+                continue; // the splines' and compact kernels' joints
             }
             let e = 1e-7 * h;
             let fd = (k(r + e).0 - k(r - e).0) / (2.0 * e);
@@ -94,12 +102,14 @@ fn derivative_matches_finite_difference() {
 fn squared_distance_form_equals_the_radial_form() {
     let h = 0.013;
     let (g, w, c) = kernels(h);
+    let q = QuinticSpline::new(h);
     for i in 0..400 {
         let r = i as f64 * 3.2 * h / 400.0;
         for (a, b) in [
             (g.grad_factor(r), g.grad_factor_sq(r * r)),
             (w.grad_factor(r), w.grad_factor_sq(r * r)),
             (c.grad_factor(r), c.grad_factor_sq(r * r)),
+            (q.grad_factor(r), q.grad_factor_sq(r * r)),
         ] {
             assert!(
                 (a - b).abs() <= 1e-12 * a.abs().max(1.0),
@@ -155,6 +165,14 @@ fn gradient_consistency_on_a_lattice() {
         &lattice(&c, dx),
         1.0,
         4e-2,
+    );
+    // The quintic spline at its usual h = dx: 8e-4 off.
+    let q = QuinticSpline::new(dx);
+    check(
+        &|r| r * q.grad_factor(r.norm()),
+        &lattice(&q, dx),
+        1.0,
+        2e-3,
     );
     let (_, w2, c2) = kernels(2.0 * dx);
     check(
