@@ -1,11 +1,35 @@
 //! Still water in a tank (scenarios/hydrostatic.rhai, its defaults: 0.3 m
-//! deep, dx = 1 cm, 2 s): the pressure stays hydrostatic and the water still.
+//! deep, dx = 1 cm, 2 s): the pressure stays hydrostatic and the water still,
+//! with the seed's Gaussian and DBC walls, and with the quintic spline at the
+//! scenes' default h = 1.2 dx, Adami walls and delta-SPH.
+//!
+//! Measured on this scene, and why the quintic case is not the PySPH
+//! peer's h = dx: at h = dx the pressure passes (6 Pa rms) but the water
+//! does not stay still (2.5 cm/s at 2 s, mid-depth, where the bound below
+//! is 1.7 cm/s; 5.4 cm/s at h = 1.5 dx, next to the walls; 1.0 cm/s at
+//! 1.2 dx). Without density diffusion the compact kernels keep an acoustic
+//! noise of about 2 % of rho0 g H rms (65 Pa with the quintic at h = dx,
+//! 55 Pa with Wendland C2 at h = 1.5 dx, against 8 Pa with the Gaussian).
 
 mod common;
 
 #[test]
 fn still_water_stays_hydrostatic() {
-    let scene = common::load("hydrostatic.rhai", &[]);
+    stays_hydrostatic(&[]);
+}
+
+#[test]
+fn still_water_stays_hydrostatic_with_the_quintic_spline() {
+    stays_hydrostatic(&[
+        ("kernel", "quintic_spline"),
+        ("h_over_dx", "1.2"),
+        ("boundary", "adami"),
+        ("density_diffusion", "fourtakas"),
+    ]);
+}
+
+fn stays_hydrostatic(set: &[(&str, &str)]) {
+    let scene = common::load("hydrostatic.rhai", set);
     let dir = tempfile::tempdir().unwrap();
     let outcome = common::run_in(&scene, dir.path());
     assert!(outcome.healthy, "{:?}", outcome.summary.reason);
