@@ -339,9 +339,9 @@ impl Kernel for QuinticSpline {
     }
     #[inline(always)]
     fn grad_factor(&self, r: f64) -> f64 {
-        // dW/dq = -5 sigma [(3-q)^4 - 6 (2-q)^4 + 15 (1-q)^4]. For q < 1 the
-        // brackets sum to sigma (-120 q + 120 q^3 - 50 q^4), so (dW/dq)/q is
-        // written as that polynomial there (finite at q = 0, no cancellation);
+        // dW/dq = -5 sigma [(3-q)^4 - 6 (2-q)^4 + 15 (1-q)^4]. For q < 1 this
+        // is sigma (-120 q + 120 q^3 - 50 q^4), so (dW/dq)/q is written as
+        // that polynomial over q there (finite at q = 0, no cancellation);
         // beyond, the brackets divided by q.
         let q = r * self.s.inv_h;
         let (t3, t2) = ((3.0 - q).max(0.0), (2.0 - q).max(0.0));
