@@ -97,6 +97,8 @@ compare(#{
 // seed's walls (DBC); the boundary models follow (docs/method.md §8), with
 // and without delta-SPH, and the seed's comparison of NS and LANS (both
 // forms) is repeated with Adami walls, where the gap at the body is gone.
+// The Wendland C2 variant (h = 1.5 dx, support 3 dx) is the configuration
+// measured closest to the experiment at dx = 5 mm (README).
 sweep(#{
     dx: [0.02, 0.014, 0.01, 0.007, 0.005],
     variants: [
@@ -108,6 +110,7 @@ sweep(#{
         #{ label: "NS, Adami walls", model: "ns", boundary: "adami" },
         #{ label: "NS + delta-SPH, Adami walls", model: "ns", boundary: "adami", density_diffusion: "fourtakas" },
         #{ label: "NS + delta-SPH, mDBC walls", model: "ns", boundary: "mdbc", density_diffusion: "fourtakas" },
+        #{ label: "NS + delta-SPH, Adami walls, Wendland C2", model: "ns", boundary: "adami", density_diffusion: "fourtakas", kernel: "wendland", h_over_dx: 1.5 },
         #{ label: "LANS, paper form, Adami walls", model: "lans", lans_form: "paper", boundary: "adami" },
         #{ label: "LANS, difference form, Adami walls", model: "lans", lans_form: "difference", boundary: "adami" },
     ],
