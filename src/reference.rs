@@ -141,33 +141,60 @@ impl Reference {
         })
     }
 
-    /// The run's error against this reference: the run's series (t, value),
-    /// linearly interpolated at every reference time inside its span.
-    /// `None` when no reference point lies inside the run's span.
-    pub fn metrics(&self, run: &[(f64, f64)]) -> Option<Metrics> {
+    /// The run against this reference point by point: the run's series
+    /// (t, value), linearly interpolated at every reference time inside
+    /// its span (non-finite samples left out), in file order.
+    pub fn pointwise(&self, run: &[(f64, f64)]) -> Vec<PointError> {
         let finite: Vec<(f64, f64)> = run
             .iter()
             .copied()
             .filter(|(t, v)| t.is_finite() && v.is_finite())
             .collect();
-        let (first, last) = (finite.first()?.0, finite.last()?.0);
-        let mut sum2 = 0.0;
-        let mut max_abs: f64 = 0.0;
-        let mut n = 0;
-        for &(t, v) in &self.points {
-            if t < first || t > last {
-                continue;
-            }
-            let d = interpolate(&finite, t) - v;
-            sum2 += d * d;
-            max_abs = max_abs.max(d.abs());
-            n += 1;
-        }
-        (n > 0).then(|| Metrics {
-            rms: (sum2 / n as f64).sqrt(),
+        let (Some(first), Some(last)) = (finite.first(), finite.last()) else {
+            return Vec::new();
+        };
+        let span = first.0..=last.0;
+        (self.points.iter())
+            .filter(|(t, _)| span.contains(t))
+            .map(|&(t, reference)| PointError {
+                t,
+                reference,
+                run: interpolate(&finite, t),
+            })
+            .collect()
+    }
+
+    /// The run's error against this reference, over `pointwise`'s points.
+    /// `None` when no reference point lies inside the run's span.
+    pub fn metrics(&self, run: &[(f64, f64)]) -> Option<Metrics> {
+        let points = self.pointwise(run);
+        let sum2: f64 = (points.iter())
+            .map(|p| p.difference() * p.difference())
+            .sum();
+        let max_abs = (points.iter()).fold(0.0f64, |m, p| m.max(p.difference().abs()));
+        (!points.is_empty()).then(|| Metrics {
+            rms: (sum2 / points.len() as f64).sqrt(),
             max_abs,
-            points: n,
+            points: points.len(),
         })
+    }
+}
+
+/// One reference point and the run there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointError {
+    /// The reference point's time on the run's axis (s).
+    pub t: f64,
+    /// The reference value (SI).
+    pub reference: f64,
+    /// The run's value at t, interpolated linearly in its series.
+    pub run: f64,
+}
+
+impl PointError {
+    /// run - reference.
+    pub fn difference(&self) -> f64 {
+        self.run - self.reference
     }
 }
 

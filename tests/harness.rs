@@ -123,6 +123,27 @@ fn sweep_writes_one_row_per_run_with_the_errors_each_run_reported() {
             (rms - reported).abs() <= 1e-12 * reported,
             "{rms} vs {reported}"
         );
+        // The run's point-by-point table holds the points the error was
+        // taken over: its differences give the same rms.
+        let (h, points) = read_csv(&run.join("compare_front.csv"));
+        let number = |p: &[String], c: &str| cell(&h, p, c).parse::<f64>().unwrap();
+        let error = &summary["errors"][0];
+        assert_eq!(points.len() as u64, error["points"].as_u64().unwrap());
+        let mut sum2 = 0.0;
+        for p in &points {
+            assert_eq!(
+                cell(&h, p, "reference"),
+                error["reference"].as_str().unwrap()
+            );
+            let d = number(p, "run_value") - number(p, "reference_value");
+            assert!((d - number(p, "difference")).abs() <= 1e-12 * a, "{p:?}");
+            sum2 += d * d;
+        }
+        let table_rms = (sum2 / points.len() as f64).sqrt();
+        assert!(
+            (table_rms - reported).abs() <= 1e-9 * reported,
+            "{table_rms} vs {reported}"
+        );
         assert!(cell(&header, row, "wall_seconds").parse::<f64>().unwrap() > 0.0);
     }
     assert!(is_png(&out.join("error_vs_runtime.png")));

@@ -22,6 +22,7 @@ pub(super) fn compare(
 ) -> Result<Vec<ErrorEntry>, Error> {
     let column = |q: &str| series.column(q);
     let mut errors = comparison_errors(scene, &column)?;
+    outputs.extend(pointwise_tables(scene, &column, dir)?);
     errors.extend(super::frequency::check(scene, &column, dir, outputs)?);
     errors.extend(super::wave_height::check(scene, &column, dir, outputs)?);
     let label = format!("{} (this run, {})", scene.name, scene.model.label());
@@ -65,6 +66,46 @@ pub fn comparison_errors(scene: &Scene, run: Columns) -> Result<Vec<ErrorEntry>,
         }
     }
     Ok(errors)
+}
+
+/// One table per compared quantity, `compare_<quantity>.csv` in `dir`:
+/// every reference point inside the run's span, of every dataset the
+/// quantity is compared with, and the run there (the points the errors
+/// of `comparison_errors` are taken over). Returns the files written.
+fn pointwise_tables(scene: &Scene, run: Columns, dir: &Path) -> Result<Vec<String>, Error> {
+    let mut written = Vec::new();
+    for q in compared_quantities(scene) {
+        let Some(points) = run(q) else {
+            continue;
+        };
+        let name = format!("compare_{q}.csv");
+        let path = dir.join(&name);
+        let mut w = csv::Writer::from_path(&path).map_err(|e| Error::csv(&path, e))?;
+        w.write_record([
+            "reference",
+            "t",
+            "reference_value",
+            "run_value",
+            "difference",
+            "unit",
+        ])
+        .map_err(|e| Error::csv(&path, e))?;
+        for c in scene.comparisons.iter().filter(|c| c.quantity == q) {
+            let r = Reference::load(c).map_err(|e| Error::Output(e.to_string()))?;
+            for p in r.pointwise(&points) {
+                let numbers = [p.t, p.reference, p.run, p.difference()].map(|x| format!("{x:e}"));
+                w.write_record(
+                    std::iter::once(r.name.as_str())
+                        .chain(numbers.iter().map(String::as_str))
+                        .chain([c.unit.as_str()]),
+                )
+                .map_err(|e| Error::csv(&path, e))?;
+            }
+        }
+        w.flush().map_err(|e| Error::io(&path, e))?;
+        written.push(name);
+    }
+    Ok(written)
 }
 
 /// One plot per compared quantity, `compare_<quantity>.png` in `dir`:
