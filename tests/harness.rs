@@ -144,6 +144,17 @@ fn sweep_writes_one_row_per_run_with_the_errors_each_run_reported() {
             (table_rms - reported).abs() <= 1e-9 * reported,
             "{table_rms} vs {reported}"
         );
+        // sweep.md shows the same differences, in mm, in the run's row.
+        let shown: String = (points.iter())
+            .map(|p| format!(" {:+.2} |", 1e3 * number(p, "difference")))
+            .collect();
+        let variant = cell(&header, row, "variant");
+        let md = std::fs::read_to_string(out.join("sweep.md")).unwrap();
+        assert!(
+            md.lines()
+                .any(|l| l.starts_with(&format!("| {variant} |")) && l.ends_with(&shown)),
+            "no row of {variant} ending {shown} in\n{md}"
+        );
         assert!(cell(&header, row, "wall_seconds").parse::<f64>().unwrap() > 0.0);
     }
     assert!(is_png(&out.join("error_vs_runtime.png")));

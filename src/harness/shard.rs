@@ -215,7 +215,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Vec<Row>, Error> {
         file: first.scene_file.clone(),
         how: format!("merged from {} shards", first.of),
     };
-    super::cases::write_report(out, "sweep.md", report(&rows, &about))?;
+    super::cases::write_report(out, "sweep.md", report(&rows, &about, out))?;
     Ok(rows)
 }
 

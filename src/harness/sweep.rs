@@ -147,6 +147,7 @@ pub fn sweep(planned: &[Planned], dir: &Path, opts: &JobOptions) -> Result<Outco
         report(
             &rows,
             &About::new(planned.first().map(|p| &p.scene), opts.workers),
+            dir,
         ),
     )?;
     let healthy = rows.iter().all(Row::healthy);

@@ -325,7 +325,9 @@ impl About {
     }
 }
 
-pub fn report(rows: &[Row], about: &About) -> String {
+/// `sweep.md`, from the rows and the run folders under `dir` (each run's
+/// `compare_<quantity>.csv`).
+pub fn report(rows: &[Row], about: &About, dir: &Path) -> String {
     let mut s = String::new();
     s += &format!("# Sweep of {}\n\n", about.scene);
     if !about.file.is_empty() {
@@ -429,5 +431,137 @@ pub fn report(rows: &[Row], about: &About) -> String {
             );
         }
     }
+    s += &point_by_point(rows, dir);
     s
+}
+
+/// One reference dataset's points and every run's difference there.
+struct PointTable {
+    /// "compare_<quantity>.csv" and the dataset's name.
+    file: String,
+    reference: String,
+    unit: String,
+    /// The reference times (s), in the order of the first run that has them.
+    t: Vec<f64>,
+    /// Per run (variant and dx), run - reference at each of `t` (None where
+    /// the run's span did not reach it).
+    runs: Vec<(String, f64, Vec<Option<f64>>)>,
+}
+
+/// The point-by-point section of `sweep.md`: for every dataset compared,
+/// run - reference at each of its points, per healthy run, read from the
+/// run folders' `compare_<quantity>.csv`. Which points an rms comes from
+/// is what tells a model's error from the data's scatter. Empty when no
+/// run folder has such a table.
+fn point_by_point(rows: &[Row], dir: &Path) -> String {
+    let mut tables: Vec<PointTable> = Vec::new();
+    for r in rows.iter().filter(|r| r.healthy()) {
+        for (file, points) in run_point_tables(&dir.join(&r.run)) {
+            for (reference, unit, t, diff) in points {
+                let k = match (tables.iter())
+                    .position(|x| x.file == file && x.reference == reference)
+                {
+                    Some(k) => k,
+                    None => {
+                        tables.push(PointTable {
+                            file: file.clone(),
+                            reference: reference.clone(),
+                            unit,
+                            t: Vec::new(),
+                            runs: Vec::new(),
+                        });
+                        tables.len() - 1
+                    }
+                };
+                let table = &mut tables[k];
+                if (table.runs.last()).is_none_or(|(run, dx, _)| *run != r.variant || *dx != r.dx) {
+                    table.runs.push((r.variant.clone(), r.dx, Vec::new()));
+                }
+                let i = match table.t.iter().position(|&x| x == t) {
+                    Some(i) => i,
+                    None => {
+                        table.t.push(t);
+                        table.t.len() - 1
+                    }
+                };
+                let diffs = &mut table.runs.last_mut().expect("pushed above").2;
+                if diffs.len() <= i {
+                    diffs.resize(i + 1, None);
+                }
+                diffs[i] = Some(diff);
+            }
+        }
+    }
+    if tables.is_empty() {
+        return String::new();
+    }
+    let mut s = String::from("\n## Point by point\n\n");
+    s += "Run minus reference at each reference point inside the run's span (healthy runs; from each run's `compare_<quantity>.csv`). ";
+    s += "A point every run misses alike is more likely the data's scatter than a model's error.\n";
+    for table in &tables {
+        let unit = shown(0.0, &table.unit).1;
+        s += &format!(
+            "\n### {} against {} ({unit})\n\n| variant | dx (mm) |",
+            table
+                .file
+                .trim_start_matches("compare_")
+                .trim_end_matches(".csv"),
+            table.reference
+        );
+        for t in &table.t {
+            s += &format!(" t = {t} s |");
+        }
+        s += "\n|---|---|";
+        for _ in &table.t {
+            s += "---|";
+        }
+        s += "\n";
+        for (variant, dx, diffs) in &table.runs {
+            s += &format!(
+                "| {} | {} |",
+                if variant.is_empty() { "runs" } else { variant },
+                mm(*dx)
+            );
+            for i in 0..table.t.len() {
+                match diffs.get(i).copied().flatten() {
+                    Some(d) => s += &format!(" {:+.2} |", shown(d, &table.unit).0),
+                    None => s += " — |",
+                }
+            }
+            s += "\n";
+        }
+    }
+    s
+}
+
+/// (reference, unit, t, run - reference) rows of every `compare_*.csv` of
+/// a run folder, per file, files in name order; a file that cannot be
+/// read is left out (the run's own outputs, written by `run::compare`).
+#[allow(clippy::type_complexity)]
+fn run_point_tables(run: &Path) -> Vec<(String, Vec<(String, String, f64, f64)>)> {
+    let Ok(entries) = std::fs::read_dir(run) else {
+        return Vec::new();
+    };
+    let mut files: Vec<String> = entries
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.starts_with("compare_") && n.ends_with(".csv"))
+        .collect();
+    files.sort();
+    let mut out = Vec::new();
+    for file in files {
+        let Ok(mut r) = csv::Reader::from_path(run.join(&file)) else {
+            continue;
+        };
+        let mut points = Vec::new();
+        for rec in r.records().map_while(Result::ok) {
+            let number = |i: usize| rec.get(i).and_then(|v| v.parse::<f64>().ok());
+            if let (Some(reference), Some(t), Some(d), Some(unit)) =
+                (rec.get(0), number(1), number(4), rec.get(5))
+            {
+                points.push((reference.to_string(), unit.to_string(), t, d));
+            }
+        }
+        out.push((file, points));
+    }
+    out
 }
