@@ -16,8 +16,14 @@ pub trait Kernel: Copy + Send + Sync {
     fn dw_dr(&self, r: f64) -> f64 {
         r * self.grad_factor(r)
     }
+    /// The support in units of h: the kernel is zero (or cut off) beyond
+    /// `SUPPORT` h.
+    const SUPPORT: f64;
     /// The radius beyond which the kernel is zero (or cut off).
-    fn support(&self) -> f64;
+    #[inline(always)]
+    fn support(&self) -> f64 {
+        Self::SUPPORT * self.h()
+    }
     /// The smoothing length h.
     fn h(&self) -> f64;
     /// (dW/dr) / r, finite at r = 0: the factor that turns r_ab into grad_a W_ab.
@@ -128,8 +134,6 @@ pub struct Gaussian {
 }
 
 impl Gaussian {
-    /// Support radius in units of h.
-    pub const CUTOFF: f64 = 3.0;
     pub fn new(h: f64) -> Self {
         Gaussian {
             h,
@@ -143,7 +147,7 @@ impl Gaussian {
     /// 1 inside the cut (r < 3h), 0 beyond (a multiplier, not a branch).
     #[inline(always)]
     fn inside(&self, r2: f64) -> f64 {
-        (r2 < Self::CUTOFF * Self::CUTOFF * self.h * self.h) as i32 as f64
+        (r2 < Self::SUPPORT * Self::SUPPORT * self.h * self.h) as i32 as f64
     }
     /// exp(-r^2 / h^2) of `N` values.
     #[inline(always)]
@@ -157,9 +161,11 @@ impl Gaussian {
 }
 
 impl Kernel for Gaussian {
+    /// Cut at 3h.
+    const SUPPORT: f64 = 3.0;
     #[inline(always)]
     fn w(&self, r: f64) -> f64 {
-        if r >= Self::CUTOFF * self.h {
+        if r >= Self::SUPPORT * self.h {
             return 0.0;
         }
         self.norm * (-(r * r) * self.inv_h2).exp()
@@ -169,17 +175,17 @@ impl Kernel for Gaussian {
         // d/dr exp(-r^2/h^2) = -2 r / h^2 exp(-r^2/h^2); the cut is left to the
         // neighbour search (pairs beyond 3h are never visited) but kept here
         // for callers that evaluate the kernel directly.
-        let inside = (r < Self::CUTOFF * self.h) as i32 as f64;
+        let inside = (r < Self::SUPPORT * self.h) as i32 as f64;
         inside * (-2.0 * self.inv_h2) * self.norm * (-(r * r) * self.inv_h2).exp()
     }
     #[inline(always)]
     fn grad_factor_sq(&self, r2: f64) -> f64 {
-        let inside = (r2 < Self::CUTOFF * Self::CUTOFF * self.h * self.h) as i32 as f64;
+        let inside = (r2 < Self::SUPPORT * Self::SUPPORT * self.h * self.h) as i32 as f64;
         inside * (-2.0 * self.inv_h2) * self.norm * exp(-r2 * self.inv_h2)
     }
     #[inline(always)]
     fn w_sq(&self, r2: f64) -> f64 {
-        let inside = (r2 < Self::CUTOFF * Self::CUTOFF * self.h * self.h) as i32 as f64;
+        let inside = (r2 < Self::SUPPORT * Self::SUPPORT * self.h * self.h) as i32 as f64;
         inside * self.norm * exp(-r2 * self.inv_h2)
     }
     #[inline(always)]
@@ -199,9 +205,6 @@ impl Kernel for Gaussian {
             w[j] = self.inside(r2[j]) * self.norm * e[j];
         }
         w
-    }
-    fn support(&self) -> f64 {
-        Self::CUTOFF * self.h
     }
     fn h(&self) -> f64 {
         self.h
@@ -243,6 +246,7 @@ impl WendlandC2 {
 }
 
 impl Kernel for WendlandC2 {
+    const SUPPORT: f64 = 2.0;
     #[inline(always)]
     fn w(&self, r: f64) -> f64 {
         let q = r * self.s.inv_h;
@@ -255,9 +259,6 @@ impl Kernel for WendlandC2 {
         let q = r * self.s.inv_h;
         let t = (1.0 - 0.5 * q).max(0.0);
         -5.0 * self.s.norm * t * t * t * self.s.inv_h * self.s.inv_h
-    }
-    fn support(&self) -> f64 {
-        2.0 * self.s.h
     }
     fn h(&self) -> f64 {
         self.s.h
@@ -281,6 +282,7 @@ impl CubicSpline {
 }
 
 impl Kernel for CubicSpline {
+    const SUPPORT: f64 = 2.0;
     #[inline(always)]
     fn w(&self, r: f64) -> f64 {
         let q = r * self.s.inv_h;
@@ -302,9 +304,6 @@ impl Kernel for CubicSpline {
             return -3.0 * self.s.norm * self.s.inv_h * self.s.inv_h;
         }
         self.s.norm * dw_dq / q * self.s.inv_h * self.s.inv_h
-    }
-    fn support(&self) -> f64 {
-        2.0 * self.s.h
     }
     fn h(&self) -> f64 {
         self.s.h
@@ -330,6 +329,7 @@ impl QuinticSpline {
 }
 
 impl Kernel for QuinticSpline {
+    const SUPPORT: f64 = 3.0;
     #[inline(always)]
     fn w(&self, r: f64) -> f64 {
         let q = r * self.s.inv_h;
@@ -350,9 +350,6 @@ impl Kernel for QuinticSpline {
         let outer = -5.0 * (p4(t3) - 6.0 * p4(t2)) / q.max(1.0);
         let dw_dq_over_q = if q < 1.0 { inner } else { outer };
         self.s.norm * dw_dq_over_q * self.s.inv_h * self.s.inv_h
-    }
-    fn support(&self) -> f64 {
-        3.0 * self.s.h
     }
     fn h(&self) -> f64 {
         self.s.h
@@ -396,9 +393,10 @@ impl KernelKind {
     /// Support radius in units of h.
     pub fn support_over_h(&self) -> f64 {
         match self {
-            KernelKind::Gaussian => Gaussian::CUTOFF,
-            KernelKind::WendlandC2 | KernelKind::CubicSpline => 2.0,
-            KernelKind::QuinticSpline => 3.0,
+            KernelKind::Gaussian => Gaussian::SUPPORT,
+            KernelKind::WendlandC2 => WendlandC2::SUPPORT,
+            KernelKind::CubicSpline => CubicSpline::SUPPORT,
+            KernelKind::QuinticSpline => QuinticSpline::SUPPORT,
         }
     }
 }
