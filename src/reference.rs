@@ -163,11 +163,12 @@ impl Reference {
             })
             .collect()
     }
+}
 
-    /// The run's error against this reference, over `pointwise`'s points.
-    /// `None` when no reference point lies inside the run's span.
-    pub fn metrics(&self, run: &[(f64, f64)]) -> Option<Metrics> {
-        let points = self.pointwise(run);
+impl Metrics {
+    /// The error over the points of `Reference::pointwise`; `None` when
+    /// no reference point lay inside the run's span.
+    pub fn of(points: &[PointError]) -> Option<Metrics> {
         let sum2: f64 = (points.iter())
             .map(|p| p.difference() * p.difference())
             .sum();

@@ -5,7 +5,8 @@ use crate::error::Error;
 use crate::output::plot;
 use crate::output::series::{axis_label, mm, quantity_name, SeriesWriter};
 use crate::output::summary::ErrorEntry;
-use crate::reference::Reference;
+use crate::reference::{Metrics, PointError, Reference};
+use crate::scene::Comparison;
 use crate::scene::Scene;
 use std::path::Path;
 
@@ -21,8 +22,9 @@ pub(super) fn compare(
     outputs: &mut Vec<String>,
 ) -> Result<Vec<ErrorEntry>, Error> {
     let column = |q: &str| series.column(q);
-    let mut errors = comparison_errors(scene, &column)?;
-    outputs.extend(pointwise_tables(scene, &column, dir)?);
+    let compared = compared(scene, &column)?;
+    let mut errors = errors_of(&compared);
+    outputs.extend(pointwise_tables(scene, &compared, dir)?);
     errors.extend(super::frequency::check(scene, &column, dir, outputs)?);
     errors.extend(super::wave_height::check(scene, &column, dir, outputs)?);
     let label = format!("{} (this run, {})", scene.name, scene.model.label());
@@ -41,43 +43,80 @@ fn compared_quantities(scene: &Scene) -> Vec<&str> {
     quantities
 }
 
-/// The rms and largest error of a run against every reference dataset.
-pub fn comparison_errors(scene: &Scene, run: Columns) -> Result<Vec<ErrorEntry>, Error> {
-    let mut errors = Vec::new();
-    for c in &scene.comparisons {
-        let Some(points) = run(&c.quantity) else {
-            continue;
-        };
-        let r = Reference::load(c).map_err(|e| Error::Output(e.to_string()))?;
-        if let Some(m) = r.metrics(&points) {
-            for (metric, value) in [("rms", m.rms), ("max_abs", m.max_abs)] {
-                errors.push(ErrorEntry {
-                    reference: r.name.clone(),
-                    quantity: c.quantity.clone(),
-                    metric: metric.into(),
-                    value,
-                    unit: c.unit.clone(),
-                    points: m.points,
-                    measured: None,
-                    theory: None,
-                    damping_ratio: None,
-                });
-            }
-        }
-    }
-    Ok(errors)
+/// A comparison of the scene whose quantity the run has: its reference
+/// data and the run at each of their points.
+struct Compared<'a> {
+    comparison: &'a Comparison,
+    reference: Reference,
+    points: Vec<PointError>,
 }
 
-/// One table per compared quantity, `compare_<quantity>.csv` in `dir`:
-/// every reference point inside the run's span, of every dataset the
-/// quantity is compared with, and the run there (the points the errors
-/// of `comparison_errors` are taken over). Returns the files written.
-fn pointwise_tables(scene: &Scene, run: Columns, dir: &Path) -> Result<Vec<String>, Error> {
-    let mut written = Vec::new();
-    for q in compared_quantities(scene) {
-        let Some(points) = run(q) else {
+/// Every comparison of the scene whose quantity the run has, in scene
+/// order, each reference file read once.
+fn compared<'a>(scene: &'a Scene, run: Columns) -> Result<Vec<Compared<'a>>, Error> {
+    let mut out = Vec::new();
+    for c in &scene.comparisons {
+        let Some(series) = run(&c.quantity) else {
             continue;
         };
+        let reference = Reference::load(c).map_err(|e| Error::Output(e.to_string()))?;
+        let points = reference.pointwise(&series);
+        out.push(Compared {
+            comparison: c,
+            reference,
+            points,
+        });
+    }
+    Ok(out)
+}
+
+/// The rms and largest error of a run against every reference dataset.
+pub fn comparison_errors(scene: &Scene, run: Columns) -> Result<Vec<ErrorEntry>, Error> {
+    Ok(errors_of(&compared(scene, run)?))
+}
+
+/// The rms and largest error of each comparison with points in the run's span.
+fn errors_of(compared: &[Compared]) -> Vec<ErrorEntry> {
+    let mut errors = Vec::new();
+    for k in compared {
+        let Some(m) = Metrics::of(&k.points) else {
+            continue;
+        };
+        for (metric, value) in [("rms", m.rms), ("max_abs", m.max_abs)] {
+            errors.push(ErrorEntry {
+                reference: k.reference.name.clone(),
+                quantity: k.comparison.quantity.clone(),
+                metric: metric.into(),
+                value,
+                unit: k.comparison.unit.clone(),
+                points: m.points,
+                measured: None,
+                theory: None,
+                damping_ratio: None,
+            });
+        }
+    }
+    errors
+}
+
+/// One table per compared quantity the run has, `compare_<quantity>.csv`
+/// in `dir`: every reference point inside the run's span, of every dataset
+/// the quantity is compared with, and the run there (the points of
+/// `errors_of`). Returns the files written.
+fn pointwise_tables(
+    scene: &Scene,
+    compared: &[Compared],
+    dir: &Path,
+) -> Result<Vec<String>, Error> {
+    let mut written = Vec::new();
+    for q in compared_quantities(scene) {
+        let mut of_q = compared
+            .iter()
+            .filter(|k| k.comparison.quantity == q)
+            .peekable();
+        if of_q.peek().is_none() {
+            continue;
+        }
         let name = format!("compare_{q}.csv");
         let path = dir.join(&name);
         let mut w = csv::Writer::from_path(&path).map_err(|e| Error::csv(&path, e))?;
@@ -90,14 +129,13 @@ fn pointwise_tables(scene: &Scene, run: Columns, dir: &Path) -> Result<Vec<Strin
             "unit",
         ])
         .map_err(|e| Error::csv(&path, e))?;
-        for c in scene.comparisons.iter().filter(|c| c.quantity == q) {
-            let r = Reference::load(c).map_err(|e| Error::Output(e.to_string()))?;
-            for p in r.pointwise(&points) {
+        for k in of_q {
+            for p in &k.points {
                 let numbers = [p.t, p.reference, p.run, p.difference()].map(|x| format!("{x:e}"));
                 w.write_record(
-                    std::iter::once(r.name.as_str())
+                    std::iter::once(k.reference.name.as_str())
                         .chain(numbers.iter().map(String::as_str))
-                        .chain([c.unit.as_str()]),
+                        .chain([k.comparison.unit.as_str()]),
                 )
                 .map_err(|e| Error::csv(&path, e))?;
             }
