@@ -457,7 +457,13 @@ fn point_by_point(rows: &[Row], dir: &Path) -> String {
     let mut tables: Vec<PointTable> = Vec::new();
     for r in rows.iter().filter(|r| r.healthy()) {
         for (file, points) in run_point_tables(&dir.join(&r.run)) {
-            for (reference, unit, t, diff) in points {
+            for PointRow {
+                reference,
+                unit,
+                t,
+                difference,
+            } in points
+            {
                 let k = match (tables.iter())
                     .position(|x| x.file == file && x.reference == reference)
                 {
@@ -488,7 +494,7 @@ fn point_by_point(rows: &[Row], dir: &Path) -> String {
                 if diffs.len() <= i {
                     diffs.resize(i + 1, None);
                 }
-                diffs[i] = Some(diff);
+                diffs[i] = Some(difference);
             }
         }
     }
@@ -534,11 +540,19 @@ fn point_by_point(rows: &[Row], dir: &Path) -> String {
     s
 }
 
-/// (reference, unit, t, run - reference) rows of every `compare_*.csv` of
-/// a run folder, per file, files in name order; a file that cannot be
-/// read is left out (the run's own outputs, written by `run::compare`).
-#[allow(clippy::type_complexity)]
-fn run_point_tables(run: &Path) -> Vec<(String, Vec<(String, String, f64, f64)>)> {
+/// One row of a run's `compare_<quantity>.csv`, as `sweep.md` shows it.
+struct PointRow {
+    reference: String,
+    unit: String,
+    t: f64,
+    /// run - reference.
+    difference: f64,
+}
+
+/// The rows of every `compare_*.csv` of a run folder, per file, files in
+/// name order; a file that cannot be read is left out (the run's own
+/// outputs, written by `run::compare`).
+fn run_point_tables(run: &Path) -> Vec<(String, Vec<PointRow>)> {
     let Ok(entries) = std::fs::read_dir(run) else {
         return Vec::new();
     };
@@ -555,10 +569,15 @@ fn run_point_tables(run: &Path) -> Vec<(String, Vec<(String, String, f64, f64)>)
         let mut points = Vec::new();
         for rec in r.records().map_while(Result::ok) {
             let number = |i: usize| rec.get(i).and_then(|v| v.parse::<f64>().ok());
-            if let (Some(reference), Some(t), Some(d), Some(unit)) =
+            if let (Some(reference), Some(t), Some(difference), Some(unit)) =
                 (rec.get(0), number(1), number(4), rec.get(5))
             {
-                points.push((reference.to_string(), unit.to_string(), t, d));
+                points.push(PointRow {
+                    reference: reference.to_string(),
+                    unit: unit.to_string(),
+                    t,
+                    difference,
+                });
             }
         }
         out.push((file, points));
