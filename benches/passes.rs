@@ -56,6 +56,11 @@ fn passes(c: &mut Criterion) {
         group.bench_function(id("continuity_ns"), |b| {
             b.iter(|| pl.continuity(&mut ps, black_box(&list)))
         });
+        pl.each_pair_once = false;
+        group.bench_function(id("continuity_ns_gather"), |b| {
+            b.iter(|| pl.continuity(&mut ps, black_box(&list)))
+        });
+        pl.each_pair_once = true;
         group.throughput(per_particle.clone());
         group.bench_function(id("eos"), |b| b.iter(|| pl.eos_pass(black_box(&mut ps))));
         group.bench_function(id("integrate"), |b| {
@@ -81,8 +86,9 @@ fn passes(c: &mut Criterion) {
                 black_box(&pl.ubar);
             })
         });
-        let momentum_cases: [(&str, &[(&str, &str)]); 4] = [
+        let momentum_cases: [(&str, &[(&str, &str)]); 5] = [
             ("momentum_ns", &[]),
+            ("momentum_ns_gather", &[]),
             ("momentum_lans_paper", &[("model", "lans")]),
             (
                 "momentum_lans_difference",
@@ -92,6 +98,7 @@ fn passes(c: &mut Criterion) {
         ];
         for (name, set) in momentum_cases {
             let (mut ps, list, mut pl) = setup_with(target, "gaussian", set);
+            pl.each_pair_once = !name.ends_with("_gather");
             // LANS reads ubar from a filter pass on the same state.
             pl.filter(&ps, &list);
             group.bench_function(id(name), |b| {

@@ -502,6 +502,59 @@ impl Summed for Vector {
     }
 }
 
+/// A per-particle sum that a pass taking each pair once adds to from
+/// other particles' sweeps: one lane of the partial sums (b's share of a
+/// group of pairs) into a particle's slot, or a whole total.
+pub trait Scattered: Summed + Send + Sync {
+    /// Adds lane j of `l`.
+    fn add_lane(&mut self, l: &Self::Lanes, j: usize);
+    /// Adds `o`.
+    fn add(&mut self, o: Self);
+}
+
+impl Scattered for () {
+    #[inline(always)]
+    fn add_lane(&mut self, _l: &(), _j: usize) {}
+    #[inline(always)]
+    fn add(&mut self, _o: ()) {}
+}
+
+impl Scattered for f64 {
+    #[inline(always)]
+    fn add_lane(&mut self, l: &F4, j: usize) {
+        *self += l.0[j];
+    }
+    #[inline(always)]
+    fn add(&mut self, o: f64) {
+        *self += o;
+    }
+}
+
+impl Scattered for Vector {
+    #[inline(always)]
+    fn add_lane(&mut self, l: &V4, j: usize) {
+        self.x += l.x.0[j];
+        self.y += l.y.0[j];
+    }
+    #[inline(always)]
+    fn add(&mut self, o: Vector) {
+        *self += o;
+    }
+}
+
+impl<A: Scattered, B: Scattered> Scattered for (A, B) {
+    #[inline(always)]
+    fn add_lane(&mut self, l: &Self::Lanes, j: usize) {
+        self.0.add_lane(&l.0, j);
+        self.1.add_lane(&l.1, j);
+    }
+    #[inline(always)]
+    fn add(&mut self, o: Self) {
+        self.0.add(o.0);
+        self.1.add(o.1);
+    }
+}
+
 impl<A: Summed, B: Summed> Summed for (A, B) {
     type Lanes = (A::Lanes, B::Lanes);
     #[inline(always)]

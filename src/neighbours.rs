@@ -100,6 +100,14 @@ impl Grid {
         4 * (self.cell_start.capacity() + self.cell_of.capacity())
     }
 
+    /// Where each grid row's particles start, and the end: row r holds
+    /// the particles `starts[r]..starts[r + 1]`.
+    pub fn row_starts(&self) -> Vec<usize> {
+        (0..=self.ncy)
+            .map(|r| self.cell_start[r * self.ncx] as usize)
+            .collect()
+    }
+
     /// Number of cells in x and y.
     pub fn shape(&self) -> (usize, usize) {
         (self.ncx, self.ncy)
@@ -168,6 +176,12 @@ pub struct Indices {
 }
 
 impl Indices {
+    /// The neighbour of lane j.
+    #[inline(always)]
+    pub fn index(&self, j: usize) -> usize {
+        self.b[j] as usize
+    }
+
     /// 1 in the lanes whose neighbour is a fluid particle, 0 in the
     /// others (a multiplier, not a branch).
     #[inline(always)]
@@ -205,6 +219,8 @@ pub struct Group {
     pub g: F4,
     /// 1 / (r_ab^2 + eta^2) if asked for, else zero.
     pub inv_r2_eta2: F4,
+    /// How many of the lanes hold a neighbour (the rest pad the group).
+    pub len: usize,
 }
 
 /// One group of `for_each_lanes`: the first `len` of the neighbours `c`
@@ -255,6 +271,7 @@ fn group(
         r2,
         g: gv,
         inv_r2_eta2,
+        len,
     });
 }
 
@@ -450,16 +467,57 @@ impl Neighbours {
             a < self.n && pos.len() >= self.n,
             "positions not those of the list"
         );
+        self.lanes_over(a, self.of(a), pos, &g, eta2, &mut f)
+    }
+
+    /// The neighbours of a after it in the list's order (b > a): each
+    /// pair of the list once.
+    #[inline(always)]
+    pub fn after(&self, a: usize) -> &[u32] {
+        let l = self.of(a);
+        &l[l.partition_point(|&b| b as usize <= a)..]
+    }
+
+    /// As `for_each_lanes`, over the neighbours b > a only.
+    #[inline(always)]
+    pub fn for_each_lanes_after(
+        &self,
+        a: usize,
+        pos: &[Vector],
+        g: impl Fn(&[f64; LANES]) -> [f64; LANES],
+        eta2: Option<f64>,
+        mut f: impl FnMut(&Group),
+    ) {
+        assert!(
+            a < self.n && pos.len() >= self.n,
+            "positions not those of the list"
+        );
+        self.lanes_over(a, self.after(a), pos, &g, eta2, &mut f)
+    }
+
+    /// `for_each_lanes` over `list` (a's list or part of it). `g` and `f`
+    /// are taken by reference, so that they are called directly (not
+    /// through the shim of a reference to a closure, which the compiler
+    /// does not always inline).
+    #[inline(always)]
+    fn lanes_over<G: Fn(&[f64; LANES]) -> [f64; LANES], F: FnMut(&Group)>(
+        &self,
+        a: usize,
+        list: &[u32],
+        pos: &[Vector],
+        g: &G,
+        eta2: Option<f64>,
+        f: &mut F,
+    ) {
         let xa = pos[a];
-        let list = self.of(a);
         let (full, rest) = list.as_chunks::<LANES>();
         for c in full {
-            group(xa, pos, self.n, c, LANES, &g, eta2, &mut f);
+            group(xa, pos, self.n, c, LANES, g, eta2, f);
         }
         if !rest.is_empty() {
             let mut c = [a as u32; LANES];
             c[..rest.len()].copy_from_slice(rest);
-            group(xa, pos, self.n, &c, rest.len(), &g, eta2, &mut f);
+            group(xa, pos, self.n, &c, rest.len(), g, eta2, f);
         }
     }
 

@@ -47,6 +47,7 @@ impl ArtificialViscosity {
 impl PairTerm<Vector> for ArtificialViscosity {
     type Sum = ();
     const READS_INV_R2: bool = true;
+    const MUTUAL: bool = true;
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("artificial_viscosity");
     }
@@ -63,5 +64,32 @@ impl PairTerm<Vector> for ArtificialViscosity {
             &p.grad,
             &p.u_ab,
         );
+    }
+    /// Pi_ab is symmetric: b's summand is -m_a Pi_ab grad_b W_ba =
+    /// m_a Pi_ab grad_a W_ab.
+    #[inline(always)]
+    fn mutual(
+        &self,
+        f: &Fields,
+        a: &Own,
+        p: &Pair,
+        acc: &mut V4,
+        _s: &mut (),
+        acc_b: &mut V4,
+        _sb: &mut (),
+    ) {
+        let b = p.b;
+        let grad_pi = artificial_viscosity(
+            self.alpha_c_h,
+            F4::splat(-1.0),
+            a.rho,
+            b.gather(f.rho),
+            &p.r_ab,
+            p.inv_r2_eta2,
+            &p.grad,
+            &p.u_ab,
+        );
+        *acc += grad_pi * -b.gather(f.mass);
+        *acc_b += grad_pi * F4::splat(f.mass[a.a]);
     }
 }

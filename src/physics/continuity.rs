@@ -18,11 +18,28 @@ pub struct Continuity;
 
 impl PairTerm<f64> for Continuity {
     type Sum = ();
+    const MUTUAL: bool = true;
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("continuity");
     }
     #[inline(always)]
     fn pair(&self, f: &Fields, _a: &Own, p: &Pair, drho: &mut F4, _s: &mut ()) {
         *drho += density_rate(p.b.gather(f.mass), &p.u_ab, &p.grad);
+    }
+    /// b's summand is m_a u_ba . grad_b W_ba = m_a u_ab . grad_a W_ab.
+    #[inline(always)]
+    fn mutual(
+        &self,
+        f: &Fields,
+        a: &Own,
+        p: &Pair,
+        drho: &mut F4,
+        _s: &mut (),
+        drho_b: &mut F4,
+        _sb: &mut (),
+    ) {
+        let u_grad = p.u_ab.dot(&p.grad);
+        *drho += p.b.gather(f.mass) * u_grad;
+        *drho_b += f.mass[a.a] * u_grad;
     }
 }

@@ -63,6 +63,7 @@ impl PairTerm<f64> for DensityDiffusion {
     type Sum = f64;
     const READS_VOLUME: bool = true;
     const READS_INV_R2: bool = true;
+    const MUTUAL: bool = true;
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push(match self.scheme {
             DiffusionScheme::Molteni => "density_diffusion_molteni",
@@ -83,6 +84,34 @@ impl PairTerm<f64> for DensityDiffusion {
                 p.inv_r2_eta2,
                 &p.grad,
             );
+    }
+    /// b's summand: with a and b exchanged the density difference and the
+    /// hydrostatic part change sign, r_ba . grad_b W_ba = r_ab . grad_a
+    /// W_ab, and V_a takes V_b's place; it counts if a is fluid.
+    #[inline(always)]
+    fn mutual(
+        &self,
+        f: &Fields,
+        a: &Own,
+        p: &Pair,
+        _drho: &mut F4,
+        diff: &mut F4,
+        _drho_b: &mut F4,
+        diff_b: &mut F4,
+    ) {
+        let b = p.b;
+        let one = density_diffusion(
+            F4::splat(1.0),
+            a.rho,
+            b.gather(f.rho),
+            self.hydro,
+            &self.g,
+            &p.r_ab,
+            p.inv_r2_eta2,
+            &p.grad,
+        );
+        *diff += b.fluid(f.kind) * b.gather(f.volume) * one;
+        *diff_b += -(a.fluid * f.volume[a.a]) * one;
     }
     #[inline(always)]
     fn finish(&self, _f: &Fields, a: &Own, drho: &mut f64, diff: f64) {

@@ -14,6 +14,7 @@ pub struct Gravity {
 
 impl PairTerm<Vector> for Gravity {
     type Sum = ();
+    const MUTUAL: bool = true;
     fn names(&self, out: &mut Vec<&'static str>) {
         if self.g != Vector::zeros() {
             out.push("gravity");
@@ -21,6 +22,18 @@ impl PairTerm<Vector> for Gravity {
     }
     #[inline(always)]
     fn pair(&self, _f: &Fields, _a: &Own, _p: &Pair, _acc: &mut V4, _s: &mut ()) {}
+    #[inline(always)]
+    fn mutual(
+        &self,
+        _f: &Fields,
+        _a: &Own,
+        _p: &Pair,
+        _acc: &mut V4,
+        _s: &mut (),
+        _acc_b: &mut V4,
+        _sb: &mut (),
+    ) {
+    }
     #[inline(always)]
     fn finish(&self, _f: &Fields, a: &Own, acc: &mut Vector, _s: ()) {
         if a.fluid == 1.0 {

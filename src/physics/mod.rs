@@ -110,6 +110,10 @@ pub trait PairTerm<Q: Summed>: Copy + Send + Sync {
     const READS_VOLUME: bool = false;
     /// Whether the term reads `Pair::inv_r2_eta2` (the pass computes it).
     const READS_INV_R2: bool = false;
+    /// Whether the term gives, with the summands of the pairs (a, b), those
+    /// of the pairs (b, a) (`mutual`): a pass whose terms all do takes each
+    /// pair of the list once (`crate::pipeline`).
+    const MUTUAL: bool = false;
     /// The names the term reports in `summary.json` `terms`.
     fn names(&self, out: &mut Vec<&'static str>);
     /// The summands of a group of pairs, each added to its lane of the
@@ -122,6 +126,26 @@ pub trait PairTerm<Q: Summed>: Copy + Send + Sync {
         q: &mut Q::Lanes,
         s: &mut <Self::Sum as Summed>::Lanes,
     );
+    /// The summands of a group of pairs for both of their particles: a's,
+    /// added to `q` and `s` as `pair` adds them, and each b's (the summand
+    /// of the pair (b, a), with b's own values gathered from `f` and a's
+    /// read at `a.a`), added to its lane of `qb` and `sb`. A pass calls it
+    /// only where `MUTUAL` holds.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn mutual(
+        &self,
+        f: &Fields,
+        a: &Own,
+        p: &Pair,
+        q: &mut Q::Lanes,
+        s: &mut <Self::Sum as Summed>::Lanes,
+        qb: &mut Q::Lanes,
+        sb: &mut <Self::Sum as Summed>::Lanes,
+    ) {
+        let _ = (f, a, p, q, s, qb, sb);
+        unreachable!("a term without MUTUAL in a pass that takes each pair once")
+    }
     /// After the neighbour sum: what the term adds to Q from its own sum.
     #[inline(always)]
     fn finish(&self, _f: &Fields, _a: &Own, _q: &mut Q, _s: Self::Sum) {}
@@ -130,9 +154,22 @@ pub trait PairTerm<Q: Summed>: Copy + Send + Sync {
 /// No term.
 impl<Q: Summed> PairTerm<Q> for () {
     type Sum = ();
+    const MUTUAL: bool = true;
     fn names(&self, _out: &mut Vec<&'static str>) {}
     #[inline(always)]
     fn pair(&self, _f: &Fields, _a: &Own, _p: &Pair, _q: &mut Q::Lanes, _s: &mut ()) {}
+    #[inline(always)]
+    fn mutual(
+        &self,
+        _f: &Fields,
+        _a: &Own,
+        _p: &Pair,
+        _q: &mut Q::Lanes,
+        _s: &mut (),
+        _qb: &mut Q::Lanes,
+        _sb: &mut (),
+    ) {
+    }
 }
 
 /// Two terms, in order: A's summand is added before B's, A finishes first.
@@ -140,6 +177,7 @@ impl<Q: Summed, A: PairTerm<Q>, B: PairTerm<Q>> PairTerm<Q> for (A, B) {
     type Sum = (A::Sum, B::Sum);
     const READS_VOLUME: bool = A::READS_VOLUME || B::READS_VOLUME;
     const READS_INV_R2: bool = A::READS_INV_R2 || B::READS_INV_R2;
+    const MUTUAL: bool = A::MUTUAL && B::MUTUAL;
     fn names(&self, out: &mut Vec<&'static str>) {
         self.0.names(out);
         self.1.names(out);
@@ -155,6 +193,20 @@ impl<Q: Summed, A: PairTerm<Q>, B: PairTerm<Q>> PairTerm<Q> for (A, B) {
     ) {
         self.0.pair(f, a, p, q, &mut s.0);
         self.1.pair(f, a, p, q, &mut s.1);
+    }
+    #[inline(always)]
+    fn mutual(
+        &self,
+        f: &Fields,
+        a: &Own,
+        p: &Pair,
+        q: &mut Q::Lanes,
+        s: &mut <Self::Sum as Summed>::Lanes,
+        qb: &mut Q::Lanes,
+        sb: &mut <Self::Sum as Summed>::Lanes,
+    ) {
+        self.0.mutual(f, a, p, q, &mut s.0, qb, &mut sb.0);
+        self.1.mutual(f, a, p, q, &mut s.1, qb, &mut sb.1);
     }
     #[inline(always)]
     fn finish(&self, f: &Fields, a: &Own, q: &mut Q, s: Self::Sum) {

@@ -21,6 +21,7 @@ pub struct Pressure;
 
 impl PairTerm<Vector> for Pressure {
     type Sum = ();
+    const MUTUAL: bool = true;
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("pressure");
     }
@@ -28,5 +29,22 @@ impl PairTerm<Vector> for Pressure {
     fn pair(&self, f: &Fields, a: &Own, p: &Pair, acc: &mut V4, _s: &mut ()) {
         let (m_b, pb_rho2) = (p.b.gather(f.mass), p.b.gather(f.p_rho2));
         *acc += pressure(m_b, a.p_rho2, pb_rho2, &p.grad);
+    }
+    /// b's summand is -m_a (P_b/rho_b^2 + P_a/rho_a^2) grad_b W_ba, with
+    /// grad_b W_ba = -grad_a W_ab.
+    #[inline(always)]
+    fn mutual(
+        &self,
+        f: &Fields,
+        a: &Own,
+        p: &Pair,
+        acc: &mut V4,
+        _s: &mut (),
+        acc_b: &mut V4,
+        _sb: &mut (),
+    ) {
+        let grad_p = p.grad * (a.p_rho2 + p.b.gather(f.p_rho2));
+        *acc += grad_p * -p.b.gather(f.mass);
+        *acc_b += grad_p * F4::splat(f.mass[a.a]);
     }
 }

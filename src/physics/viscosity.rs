@@ -42,6 +42,7 @@ impl PairTerm<Vector> for Viscosity {
     type Sum = ();
     const READS_VOLUME: bool = true;
     const READS_INV_R2: bool = true;
+    const MUTUAL: bool = true;
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("viscosity");
     }
@@ -56,5 +57,24 @@ impl PairTerm<Vector> for Viscosity {
             &p.grad,
             &p.u_ab,
         );
+    }
+    /// b's summand is the same with a and b exchanged: u_ba = -u_ab,
+    /// r_ba . grad_b W_ba = r_ab . grad_a W_ab, and m_a / (rho_a rho_b) in
+    /// place of m_b / (rho_a rho_b).
+    #[inline(always)]
+    fn mutual(
+        &self,
+        f: &Fields,
+        a: &Own,
+        p: &Pair,
+        acc: &mut V4,
+        _s: &mut (),
+        acc_b: &mut V4,
+        _sb: &mut (),
+    ) {
+        let common = 2.0 * self.mu * p.r_ab.dot(&p.grad) * p.inv_r2_eta2;
+        *acc += p.u_ab * (common * p.b.gather(f.volume) * a.inv_rho);
+        let inv_rho_b = F4::splat(1.0) / p.b.gather(f.rho);
+        *acc_b += p.u_ab * (-(common * f.volume[a.a]) * inv_rho_b);
     }
 }

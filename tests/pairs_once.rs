@@ -1,0 +1,145 @@
+//! The continuity and momentum passes over each pair of the list once
+//! (`Pipeline::each_pair_once`, the default) against the gather over every
+//! particle's full list: the same density rates and accelerations to
+//! round-off, for every term that takes pairs once (eq. 6, Fourtakas and
+//! Molteni diffusion, eq. 7's pressure and Morris viscosity, Monaghan's
+//! artificial viscosity), with walls, bodies and each boundary model; and
+//! the same bits on one thread and on two.
+
+mod common;
+
+use splashdown::dim::Vector;
+use splashdown::simulation::Simulation;
+
+/// A simulation of `name` with `set`, advanced `steps` steps (so that the
+/// flow is not at rest and the bodies touch the water).
+fn advanced(name: &str, set: &[(&str, &str)], steps: usize) -> Simulation {
+    let scene = common::load(name, set);
+    let mut sim = Simulation::new(&scene).unwrap();
+    for _ in 0..steps {
+        sim.step(f64::INFINITY).unwrap();
+    }
+    sim
+}
+
+/// The density rates and accelerations of one continuity and one
+/// momentum pass on `sim`'s state, each pair once or not.
+fn rates(sim: &mut Simulation, each_pair_once: bool) -> (Vec<f64>, Vec<Vector>) {
+    sim.pipeline.each_pair_once = each_pair_once;
+    let (ps, nb) = (&mut sim.particles, &sim.neighbours);
+    sim.pipeline.continuity(ps, nb);
+    sim.pipeline.momentum(ps, nb);
+    (ps.drho.clone(), ps.acc.clone())
+}
+
+/// The largest difference between `x` and `y`, over the largest |x|.
+fn relative_difference(x: &[f64], y: &[f64]) -> f64 {
+    let scale = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let diff = x
+        .iter()
+        .zip(y)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    diff / scale
+}
+
+/// A scene, its settings and how many steps to advance it.
+type Case<'a> = (&'a str, &'a [(&'a str, &'a str)], usize);
+
+#[test]
+fn each_pair_once_gives_the_full_gathers_sums_to_round_off() {
+    let cases: [Case; 5] = [
+        // A body in the water, DBC, the seed's terms.
+        ("water_entry_half_buoyant.rhai", &[("dx", "0.02")], 400),
+        // With Fourtakas diffusion and artificial viscosity.
+        (
+            "water_entry_half_buoyant.rhai",
+            &[
+                ("dx", "0.02"),
+                ("density_diffusion", "fourtakas"),
+                ("alpha", "0.02"),
+            ],
+            400,
+        ),
+        // Adami walls and body, Wendland C2 (the most accurate configuration).
+        (
+            "water_entry_half_buoyant.rhai",
+            &[
+                ("dx", "0.02"),
+                ("boundary", "adami"),
+                ("kernel", "wendland_c2"),
+                ("h_over_dx", "1.5"),
+                ("density_diffusion", "fourtakas"),
+            ],
+            400,
+        ),
+        // mDBC walls and body, Molteni diffusion.
+        (
+            "water_entry_half_buoyant.rhai",
+            &[
+                ("dx", "0.02"),
+                ("boundary", "mdbc"),
+                ("density_diffusion", "molteni"),
+            ],
+            400,
+        ),
+        // Adami no-slip walls in a dam break.
+        (
+            "dam_break.rhai",
+            &[("dx", "0.005"), ("boundary", "adami")],
+            300,
+        ),
+    ];
+    for (name, set, steps) in cases {
+        let mut sim = advanced(name, set, steps);
+        let (drho_full, acc_full) = rates(&mut sim, false);
+        let (drho_once, acc_once) = rates(&mut sim, true);
+        let d = relative_difference(&drho_full, &drho_once);
+        let ax: Vec<f64> = acc_full.iter().flat_map(|a| [a.x, a.y]).collect();
+        let ay: Vec<f64> = acc_once.iter().flat_map(|a| [a.x, a.y]).collect();
+        let a = relative_difference(&ax, &ay);
+        eprintln!("{name} {set:?}: drho {d:.1e}, acc {a:.1e} of the largest");
+        // A missing or doubled pair would differ by about 1e-2 of the
+        // largest value; round-off over ~45 summands by about 1e-14.
+        assert!(d < 1e-10, "{name} {set:?}: density rates differ by {d:e}");
+        assert!(a < 1e-10, "{name} {set:?}: accelerations differ by {a:e}");
+        // Wall particles get no acceleration either way.
+        for (i, k) in sim.particles.kind.iter().enumerate() {
+            if splashdown::boundary::is_fixed(*k) {
+                assert_eq!(acc_once[i], Vector::zeros());
+            }
+        }
+    }
+}
+
+/// The pairs-once passes add each slot's shares in an order the list
+/// fixes: one thread and two give the same bits (a body, delta-SPH, a
+/// boundary pass).
+#[test]
+fn each_pair_once_is_identical_on_one_and_two_threads() {
+    let set: &[(&str, &str)] = &[
+        ("dx", "0.02"),
+        ("boundary", "adami"),
+        ("density_diffusion", "fourtakas"),
+    ];
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let sim = advanced("water_entry_half_buoyant.rhai", set, 300);
+            let ps = &sim.particles;
+            let mut v: Vec<_> = (0..ps.len())
+                .map(|i| (ps.id[i], ps.pos[i], ps.rho[i].to_bits()))
+                .collect();
+            v.sort_by_key(|e| e.0);
+            let b = &sim.bodies[0];
+            (v, format!("{:?} {:?}", b.centre, b.vel))
+        })
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one.1, two.1, "the body");
+    for (x, y) in one.0.iter().zip(&two.0) {
+        assert_eq!(x, y, "particle {}", x.0);
+    }
+}
