@@ -1,12 +1,21 @@
 //! The passes one evaluation of the right-hand side runs, chosen once at
 //! setup from what the scene's model uses (`crate::model`, `crate::physics::scheme`).
 //!
-//! A pass is a gather: for every particle a it sums pair terms over a's
-//! neighbours b, in the fixed order of the cell grid, and writes only a's
-//! own slot. So passes run in parallel without locks, and the result is
-//! the same for any number of threads. The neighbours are taken four at a
-//! time into four partial sums (`Neighbours::for_each_lanes`), and each
-//! particle's sum is compiled for the instruction path of `crate::lanes`.
+//! A pass sums pair terms over every particle a's neighbours b in one of
+//! two ways, each in an order the neighbour list fixes, so that passes run
+//! in parallel without locks and the result is the same for any number of
+//! threads:
+//! - a gather: over a's whole list, writing only a's own slot;
+//! - each pair once (`sum_each_pair_once`, docs/method.md eq. 1.6): over
+//!   a's neighbours b > a, a's share of each pair summed for a and b's
+//!   added to b's slot, grid row by grid row in two parities of disjoint
+//!   windows. The continuity and momentum passes take pairs once when all
+//!   their terms can (`PairTerm::MUTUAL`, `Pipeline::each_pair_once`);
+//!   each pair's kernel gradient is then computed once instead of twice.
+//!
+//! The neighbours are taken four at a time into four partial sums
+//! (`Neighbours::for_each_lanes`), and each particle's sum is compiled for
+//! the instruction path of `crate::lanes`.
 //!
 //! The passes, in the order a step runs them:
 //! 1. `continuity`: the density rate (eq. 6), a neighbour sweep; with
@@ -37,7 +46,7 @@ use crate::particles::{Kind, Particles};
 use crate::physics::eos::Eos;
 use crate::physics::lans::Filtered;
 use crate::physics::scheme::{continuity_terms, filter_terms, momentum_terms, Scheme};
-use crate::physics::{Fields, Own, Pair, PairTerm};
+use crate::physics::{Fields, Own, Pair, PairTerm, Shares};
 use crate::scene::Scene;
 use rayon::prelude::*;
 
@@ -538,7 +547,13 @@ fn pairs_once_of<Q: Scattered, T: PairTerm<Q>>(
                 inv_r2_eta2: g.inv_r2_eta2,
             };
             let (mut qb, mut sb) = (Q::Lanes::default(), <T::Sum as Summed>::Lanes::default());
-            terms.mutual(f, own, &p, &mut qa, &mut sa, &mut qb, &mut sb);
+            let mut sh = Shares {
+                q: &mut qa,
+                s: &mut sa,
+                qb: &mut qb,
+                sb: &mut sb,
+            };
+            terms.mutual(f, own, &p, &mut sh);
             for j in 0..g.len {
                 let i = g.b.index(j) - base;
                 // SAFETY: i < q.len() = s.len() (asserted above: b <= last).

@@ -3,7 +3,8 @@
 //! particle's full list: the same density rates and accelerations to
 //! round-off, for every term that takes pairs once (eq. 6, Fourtakas and
 //! Molteni diffusion, eq. 7's pressure and Morris viscosity, Monaghan's
-//! artificial viscosity), with walls, bodies and each boundary model; and
+//! artificial viscosity, the LANS term of eq. 17 in both forms), with
+//! walls, bodies and each boundary model; and
 //! the same bits on one thread and on two.
 
 mod common;
@@ -47,7 +48,7 @@ type Case<'a> = (&'a str, &'a [(&'a str, &'a str)], usize);
 
 #[test]
 fn each_pair_once_gives_the_full_gathers_sums_to_round_off() {
-    let cases: [Case; 5] = [
+    let cases: [Case; 7] = [
         // A body in the water, DBC, the seed's terms.
         ("water_entry_half_buoyant.rhai", &[("dx", "0.02")], 400),
         // With Fourtakas diffusion and artificial viscosity.
@@ -79,6 +80,21 @@ fn each_pair_once_gives_the_full_gathers_sums_to_round_off() {
                 ("dx", "0.02"),
                 ("boundary", "mdbc"),
                 ("density_diffusion", "molteni"),
+            ],
+            400,
+        ),
+        // LANS, both forms of eq. 17 (with the filter pass).
+        (
+            "water_entry_half_buoyant.rhai",
+            &[("dx", "0.02"), ("model", "lans")],
+            400,
+        ),
+        (
+            "water_entry_half_buoyant.rhai",
+            &[
+                ("dx", "0.02"),
+                ("model", "lans"),
+                ("lans_form", "difference"),
             ],
             400,
         ),

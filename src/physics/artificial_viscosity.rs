@@ -3,7 +3,7 @@
 //!
 //!   du_a/dt += sum_b -m_b Pi_ab grad_a W_ab
 
-use super::{Fields, Own, Pair, PairTerm};
+use super::{Fields, Own, Pair, PairTerm, Shares};
 use crate::dim::Vector;
 use crate::lanes::{F4, V4};
 
@@ -68,16 +68,7 @@ impl PairTerm<Vector> for ArtificialViscosity {
     /// Pi_ab is symmetric: b's summand is -m_a Pi_ab grad_b W_ba =
     /// m_a Pi_ab grad_a W_ab.
     #[inline(always)]
-    fn mutual(
-        &self,
-        f: &Fields,
-        a: &Own,
-        p: &Pair,
-        acc: &mut V4,
-        _s: &mut (),
-        acc_b: &mut V4,
-        _sb: &mut (),
-    ) {
+    fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<Vector, ()>) {
         let b = p.b;
         let grad_pi = artificial_viscosity(
             self.alpha_c_h,
@@ -89,7 +80,7 @@ impl PairTerm<Vector> for ArtificialViscosity {
             &p.grad,
             &p.u_ab,
         );
-        *acc += grad_pi * -b.gather(f.mass);
-        *acc_b += grad_pi * F4::splat(f.mass[a.a]);
+        *sh.q += grad_pi * -b.gather(f.mass);
+        *sh.qb += grad_pi * F4::splat(f.mass[a.a]);
     }
 }

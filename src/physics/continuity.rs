@@ -2,7 +2,7 @@
 //!
 //!   d rho_a / dt = sum_b m_b u_ab . grad_a W_ab
 
-use super::{Fields, Own, Pair, PairTerm};
+use super::{Fields, Own, Pair, PairTerm, Shares};
 use crate::lanes::{F4, V4};
 
 /// The summand of eq. 6, for each pair of a group.
@@ -26,20 +26,12 @@ impl PairTerm<f64> for Continuity {
     fn pair(&self, f: &Fields, _a: &Own, p: &Pair, drho: &mut F4, _s: &mut ()) {
         *drho += density_rate(p.b.gather(f.mass), &p.u_ab, &p.grad);
     }
-    /// b's summand is m_a u_ba . grad_b W_ba = m_a u_ab . grad_a W_ab.
+    /// b's summand is m_a u_ba . grad_b W_ba = m_a u_ab . grad_a W_ab
+    /// (docs/method.md eq. 1.6).
     #[inline(always)]
-    fn mutual(
-        &self,
-        f: &Fields,
-        a: &Own,
-        p: &Pair,
-        drho: &mut F4,
-        _s: &mut (),
-        drho_b: &mut F4,
-        _sb: &mut (),
-    ) {
+    fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<f64, ()>) {
         let u_grad = p.u_ab.dot(&p.grad);
-        *drho += p.b.gather(f.mass) * u_grad;
-        *drho_b += f.mass[a.a] * u_grad;
+        *sh.q += p.b.gather(f.mass) * u_grad;
+        *sh.qb += f.mass[a.a] * u_grad;
     }
 }

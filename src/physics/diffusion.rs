@@ -9,7 +9,7 @@
 //! pairs only: dynamic boundary particles keep the density their own
 //! continuity gives them. (docs/method.md §7.)
 
-use super::{Fields, Own, Pair, PairTerm};
+use super::{Fields, Own, Pair, PairTerm, Shares};
 use crate::dim::Vector;
 use crate::lanes::{F4, V4};
 use crate::model::DiffusionScheme;
@@ -89,16 +89,7 @@ impl PairTerm<f64> for DensityDiffusion {
     /// hydrostatic part change sign, r_ba . grad_b W_ba = r_ab . grad_a
     /// W_ab, and V_a takes V_b's place; it counts if a is fluid.
     #[inline(always)]
-    fn mutual(
-        &self,
-        f: &Fields,
-        a: &Own,
-        p: &Pair,
-        _drho: &mut F4,
-        diff: &mut F4,
-        _drho_b: &mut F4,
-        diff_b: &mut F4,
-    ) {
+    fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<f64, f64>) {
         let b = p.b;
         let one = density_diffusion(
             F4::splat(1.0),
@@ -110,8 +101,8 @@ impl PairTerm<f64> for DensityDiffusion {
             p.inv_r2_eta2,
             &p.grad,
         );
-        *diff += b.fluid(f.kind) * b.gather(f.volume) * one;
-        *diff_b += -(a.fluid * f.volume[a.a]) * one;
+        *sh.s += b.fluid(f.kind) * b.gather(f.volume) * one;
+        *sh.sb += -(a.fluid * f.volume[a.a]) * one;
     }
     #[inline(always)]
     fn finish(&self, _f: &Fields, a: &Own, drho: &mut f64, diff: f64) {

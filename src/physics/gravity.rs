@@ -2,7 +2,7 @@
 //! every fluid particle. Body particles feel no gravity here (the body's
 //! own weight enters its equation of motion, §4); walls feel nothing.
 
-use super::{Fields, Own, Pair, PairTerm};
+use super::{Fields, Own, Pair, PairTerm, Shares};
 use crate::dim::Vector;
 use crate::lanes::V4;
 
@@ -23,17 +23,7 @@ impl PairTerm<Vector> for Gravity {
     #[inline(always)]
     fn pair(&self, _f: &Fields, _a: &Own, _p: &Pair, _acc: &mut V4, _s: &mut ()) {}
     #[inline(always)]
-    fn mutual(
-        &self,
-        _f: &Fields,
-        _a: &Own,
-        _p: &Pair,
-        _acc: &mut V4,
-        _s: &mut (),
-        _acc_b: &mut V4,
-        _sb: &mut (),
-    ) {
-    }
+    fn mutual(&self, _f: &Fields, _a: &Own, _p: &Pair, _sh: &mut Shares<Vector, ()>) {}
     #[inline(always)]
     fn finish(&self, _f: &Fields, a: &Own, acc: &mut Vector, _s: ()) {
         if a.fluid == 1.0 {

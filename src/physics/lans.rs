@@ -12,7 +12,7 @@
 //! sum_b V_b grad_a W_ab, the gradient of one, which vanishes in the
 //! interior of a full kernel support but not at a free surface.
 
-use super::{Fields, Own, Pair, PairTerm};
+use super::{Fields, Own, Pair, PairTerm, Shares};
 use crate::dim::Vector;
 use crate::lanes::{Summed, F4, V4};
 use crate::model::{Advect, Lans, LansForm};
@@ -148,6 +148,7 @@ impl PairTerm<Vector> for LansTerm {
     /// sum_b V_b [..]_b grad_a W_ab and sum_b V_b grad_a W_ab.
     type Sum = (Vector, Vector);
     const READS_VOLUME: bool = true;
+    const MUTUAL: bool = true;
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("lans_term");
         out.push(match self.lans.form {
@@ -164,6 +165,18 @@ impl PairTerm<Vector> for LansTerm {
         let (t, one) = term(b.gather(f.volume), &a.u, &b.gather(f.ubar), &p.grad);
         s.0 += t;
         s.1 += one;
+    }
+    /// b's sums: V_a [1/2 |ubar_a|^2 - u_b . ubar_a] grad_b W_ba and
+    /// V_a grad_b W_ba, with grad_b W_ba = -grad_a W_ab (docs/method.md
+    /// eq. 1.6); b's own bracket is taken in its `finish`.
+    #[inline(always)]
+    fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<Vector, (Vector, Vector)>) {
+        self.pair(f, a, p, sh.q, sh.s);
+        let ubar_a = V4::splat(f.ubar[a.a]);
+        let vg = p.grad * -F4::splat(f.volume[a.a]);
+        let bracket_ba = 0.5 * ubar_a.norm_squared() - p.b.gather(f.vel).dot(&ubar_a);
+        sh.sb.0 += vg * bracket_ba;
+        sh.sb.1 += vg;
     }
     #[inline(always)]
     fn finish(&self, f: &Fields, a: &Own, acc: &mut Vector, s: (Vector, Vector)) {

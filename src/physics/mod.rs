@@ -16,6 +16,10 @@
 //! once in vector registers, each lane with the bits of the scalar
 //! arithmetic.
 //!
+//! A term may also give the summand of the pair (b, a) with that of (a, b)
+//! (`PairTerm::mutual`, docs/method.md eq. 1.6): a pass whose terms all do
+//! takes each pair of the list once, for both particles.
+//!
 //! Adding a term: one new file here with its type and `PairTerm` impl, and
 //! one line in `scheme.rs` where the scheme is assembled.
 
@@ -100,6 +104,17 @@ pub struct Pair {
     pub inv_r2_eta2: F4,
 }
 
+/// The partial sums of a pass that takes each pair once, for a group of
+/// pairs (a, b_j): a's (`q`, and `s` for the term's own sum, as `pair`
+/// adds to them) and the b's (`qb`, `sb`: lane j holds b_j's share), for
+/// `PairTerm::mutual` to add to.
+pub struct Shares<'s, Q: Summed, S: Summed> {
+    pub q: &'s mut Q::Lanes,
+    pub s: &'s mut S::Lanes,
+    pub qb: &'s mut Q::Lanes,
+    pub sb: &'s mut S::Lanes,
+}
+
 /// A term of a pass that accumulates a `Q` per particle (the density rate
 /// f64, the acceleration `Vector`, the filter's output).
 pub trait PairTerm<Q: Summed>: Copy + Send + Sync {
@@ -127,23 +142,13 @@ pub trait PairTerm<Q: Summed>: Copy + Send + Sync {
         s: &mut <Self::Sum as Summed>::Lanes,
     );
     /// The summands of a group of pairs for both of their particles: a's,
-    /// added to `q` and `s` as `pair` adds them, and each b's (the summand
-    /// of the pair (b, a), with b's own values gathered from `f` and a's
-    /// read at `a.a`), added to its lane of `qb` and `sb`. A pass calls it
-    /// only where `MUTUAL` holds.
+    /// added to `sh.q` and `sh.s` as `pair` adds them, and each b's (the
+    /// summand of the pair (b, a), with b's own values gathered from `f`
+    /// and a's read at `a.a`), added to its lane of `sh.qb` and `sh.sb`. A
+    /// pass calls it only where `MUTUAL` holds.
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn mutual(
-        &self,
-        f: &Fields,
-        a: &Own,
-        p: &Pair,
-        q: &mut Q::Lanes,
-        s: &mut <Self::Sum as Summed>::Lanes,
-        qb: &mut Q::Lanes,
-        sb: &mut <Self::Sum as Summed>::Lanes,
-    ) {
-        let _ = (f, a, p, q, s, qb, sb);
+    fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<Q, Self::Sum>) {
+        let _ = (f, a, p, sh);
         unreachable!("a term without MUTUAL in a pass that takes each pair once")
     }
     /// After the neighbour sum: what the term adds to Q from its own sum.
@@ -159,17 +164,7 @@ impl<Q: Summed> PairTerm<Q> for () {
     #[inline(always)]
     fn pair(&self, _f: &Fields, _a: &Own, _p: &Pair, _q: &mut Q::Lanes, _s: &mut ()) {}
     #[inline(always)]
-    fn mutual(
-        &self,
-        _f: &Fields,
-        _a: &Own,
-        _p: &Pair,
-        _q: &mut Q::Lanes,
-        _s: &mut (),
-        _qb: &mut Q::Lanes,
-        _sb: &mut (),
-    ) {
-    }
+    fn mutual(&self, _f: &Fields, _a: &Own, _p: &Pair, _sh: &mut Shares<Q, ()>) {}
 }
 
 /// Two terms, in order: A's summand is added before B's, A finishes first.
@@ -195,18 +190,31 @@ impl<Q: Summed, A: PairTerm<Q>, B: PairTerm<Q>> PairTerm<Q> for (A, B) {
         self.1.pair(f, a, p, q, &mut s.1);
     }
     #[inline(always)]
-    fn mutual(
-        &self,
-        f: &Fields,
-        a: &Own,
-        p: &Pair,
-        q: &mut Q::Lanes,
-        s: &mut <Self::Sum as Summed>::Lanes,
-        qb: &mut Q::Lanes,
-        sb: &mut <Self::Sum as Summed>::Lanes,
-    ) {
-        self.0.mutual(f, a, p, q, &mut s.0, qb, &mut sb.0);
-        self.1.mutual(f, a, p, q, &mut s.1, qb, &mut sb.1);
+    fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<Q, Self::Sum>) {
+        let (s, sb) = (&mut *sh.s, &mut *sh.sb);
+        let (q, qb) = (&mut *sh.q, &mut *sh.qb);
+        self.0.mutual(
+            f,
+            a,
+            p,
+            &mut Shares {
+                q: &mut *q,
+                s: &mut s.0,
+                qb: &mut *qb,
+                sb: &mut sb.0,
+            },
+        );
+        self.1.mutual(
+            f,
+            a,
+            p,
+            &mut Shares {
+                q,
+                s: &mut s.1,
+                qb,
+                sb: &mut sb.1,
+            },
+        );
     }
     #[inline(always)]
     fn finish(&self, f: &Fields, a: &Own, q: &mut Q, s: Self::Sum) {

@@ -3,7 +3,7 @@
 //!
 //!   du_a/dt += - sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab
 
-use super::{Fields, Own, Pair, PairTerm};
+use super::{Fields, Own, Pair, PairTerm, Shares};
 use crate::dim::Vector;
 use crate::lanes::{F4, V4};
 
@@ -31,20 +31,11 @@ impl PairTerm<Vector> for Pressure {
         *acc += pressure(m_b, a.p_rho2, pb_rho2, &p.grad);
     }
     /// b's summand is -m_a (P_b/rho_b^2 + P_a/rho_a^2) grad_b W_ba, with
-    /// grad_b W_ba = -grad_a W_ab.
+    /// grad_b W_ba = -grad_a W_ab (docs/method.md eq. 1.6).
     #[inline(always)]
-    fn mutual(
-        &self,
-        f: &Fields,
-        a: &Own,
-        p: &Pair,
-        acc: &mut V4,
-        _s: &mut (),
-        acc_b: &mut V4,
-        _sb: &mut (),
-    ) {
+    fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<Vector, ()>) {
         let grad_p = p.grad * (a.p_rho2 + p.b.gather(f.p_rho2));
-        *acc += grad_p * -p.b.gather(f.mass);
-        *acc_b += grad_p * F4::splat(f.mass[a.a]);
+        *sh.q += grad_p * -p.b.gather(f.mass);
+        *sh.qb += grad_p * F4::splat(f.mass[a.a]);
     }
 }

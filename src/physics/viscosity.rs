@@ -3,7 +3,7 @@
 //!
 //!   du_a/dt += sum_b 2 mu m_b (r_ab . grad_a W_ab) / (rho_a rho_b (r_ab^2 + 0.01 h^2)) u_ab
 
-use super::{Fields, Own, Pair, PairTerm};
+use super::{Fields, Own, Pair, PairTerm, Shares};
 use crate::dim::Vector;
 use crate::lanes::{F4, V4};
 
@@ -60,21 +60,12 @@ impl PairTerm<Vector> for Viscosity {
     }
     /// b's summand is the same with a and b exchanged: u_ba = -u_ab,
     /// r_ba . grad_b W_ba = r_ab . grad_a W_ab, and m_a / (rho_a rho_b) in
-    /// place of m_b / (rho_a rho_b).
+    /// place of m_b / (rho_a rho_b) (docs/method.md eq. 1.6).
     #[inline(always)]
-    fn mutual(
-        &self,
-        f: &Fields,
-        a: &Own,
-        p: &Pair,
-        acc: &mut V4,
-        _s: &mut (),
-        acc_b: &mut V4,
-        _sb: &mut (),
-    ) {
+    fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<Vector, ()>) {
         let common = 2.0 * self.mu * p.r_ab.dot(&p.grad) * p.inv_r2_eta2;
-        *acc += p.u_ab * (common * p.b.gather(f.volume) * a.inv_rho);
+        *sh.q += p.u_ab * (common * p.b.gather(f.volume) * a.inv_rho);
         let inv_rho_b = F4::splat(1.0) / p.b.gather(f.rho);
-        *acc_b += p.u_ab * (-(common * f.volume[a.a]) * inv_rho_b);
+        *sh.qb += p.u_ab * (-(common * f.volume[a.a]) * inv_rho_b);
     }
 }
