@@ -26,6 +26,12 @@ struct Cli {
     /// summary.json `provenance.passes_path` and `check` say which ran.
     #[arg(long, global = true, value_name = "PATH", default_value = "auto")]
     isa: String,
+    /// How the continuity and momentum passes sum pairs: "once" (each
+    /// pair once, for both of its particles; the default) or "gather"
+    /// (every particle over its full list). They differ by round-off;
+    /// summary.json `provenance.pair_sums` and `check` say which ran.
+    #[arg(long, global = true, value_name = "HOW", default_value = "once")]
+    pairs: String,
 }
 
 /// `splashdown sweep merge DIR... --out DIR` (read before the main
@@ -278,6 +284,10 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     if let Err(e) = splashdown::lanes::Isa::choose(&cli.isa) {
         eprintln!("error: --isa {}: {e}", cli.isa);
+        return ExitCode::from(2);
+    }
+    if let Err(e) = splashdown::pipeline::choose_pair_sums(&cli.pairs) {
+        eprintln!("error: --pairs {}: {e}", cli.pairs);
         return ExitCode::from(2);
     }
     match cli.command {

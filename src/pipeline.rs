@@ -49,6 +49,39 @@ use crate::physics::scheme::{continuity_terms, filter_terms, momentum_terms, Sch
 use crate::physics::{Fields, Own, Pair, PairTerm, Shares};
 use crate::scene::Scene;
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// How new pipelines sum the continuity and momentum passes' pairs (the
+/// command line's `--pairs`): false = each pair once (the default), true
+/// = the gather over every particle's full list.
+static GATHER: AtomicBool = AtomicBool::new(false);
+
+/// The names `--pairs` takes.
+pub const PAIR_SUMS: [&str; 2] = ["once", "gather"];
+
+/// Sets how new pipelines sum pairs, for the rest of the process: "once"
+/// (each pair once, for both particles) or "gather" (every particle over
+/// its full list, as before 17 December 2026). The two differ by
+/// round-off in each pass.
+pub fn choose_pair_sums(name: &str) -> Result<(), String> {
+    let gather = match name {
+        "once" => false,
+        "gather" => true,
+        other => {
+            return Err(format!(
+                "unknown way to sum pairs {other:?}: use one of {}",
+                PAIR_SUMS.join(", ")
+            ))
+        }
+    };
+    GATHER.store(gather, Ordering::Relaxed);
+    Ok(())
+}
+
+/// How new pipelines sum pairs: "once" or "gather" (`choose_pair_sums`).
+pub fn chosen_pair_sums() -> &'static str {
+    PAIR_SUMS[GATHER.load(Ordering::Relaxed) as usize]
+}
 
 /// Particles per rayon task: large enough to amortise scheduling.
 const CHUNK: usize = 256;
@@ -136,8 +169,8 @@ pub struct Pipeline {
     pub isa: Isa,
     /// Whether the continuity and momentum passes take each pair of the
     /// list once, for both of its particles, where all their terms can
-    /// (`PairTerm::MUTUAL`; the default): the same sums as the gather over
-    /// every particle's full list, to round-off.
+    /// (`PairTerm::MUTUAL`; the default, unless `--pairs gather`): the same
+    /// sums as the gather over every particle's full list, to round-off.
     pub each_pair_once: bool,
 }
 
@@ -166,8 +199,14 @@ impl Pipeline {
             vel_seen: Vec::new(),
             extrapolated: Vec::new(),
             isa: Isa::chosen(),
-            each_pair_once: true,
+            each_pair_once: !GATHER.load(Ordering::Relaxed),
         }
+    }
+
+    /// How the continuity and momentum passes sum pairs: "once" or
+    /// "gather" (`each_pair_once`, `--pairs`).
+    pub fn pair_sums(&self) -> &'static str {
+        PAIR_SUMS[!self.each_pair_once as usize]
     }
 
     /// Whether the viscous term runs (mu > 0).

@@ -159,3 +159,46 @@ fn each_pair_once_is_identical_on_one_and_two_threads() {
         assert_eq!(x, y, "particle {}", x.0);
     }
 }
+
+/// `--pairs` takes once or gather; anything else is refused with exit
+/// status 2 and the names it takes. The way that ran is in summary.json
+/// and in `check`; the two ways give the same run to round-off.
+#[test]
+fn the_command_line_chooses_and_reports_how_pairs_are_summed() {
+    let bin = env!("CARGO_BIN_EXE_splashdown");
+    let scene = common::scenario("hydrostatic.rhai");
+    let out = std::process::Command::new(bin)
+        .args(["--pairs", "twice", "check"])
+        .arg(&scene)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("once, gather"), "{err}");
+    let summary = |how: &str| -> serde_json::Value {
+        let dir = tempfile::tempdir().unwrap();
+        let status = std::process::Command::new(bin)
+            .args(["run", "--quiet", "--pairs", how, "--set", "t_end=0.05"])
+            .arg("--out")
+            .arg(dir.path())
+            .arg(&scene)
+            .status()
+            .unwrap();
+        assert!(status.success());
+        let text = std::fs::read_to_string(dir.path().join("summary.json")).unwrap();
+        serde_json::from_str(&text).unwrap()
+    };
+    let (once, gather) = (summary("once"), summary("gather"));
+    assert_eq!(once["provenance"]["pair_sums"], "once");
+    assert_eq!(gather["provenance"]["pair_sums"], "gather");
+    assert_eq!(once["steps"], gather["steps"]);
+    let deviation = |s: &serde_json::Value| s["max_density_deviation"].as_f64().unwrap();
+    assert!((deviation(&once) - deviation(&gather)).abs() < 1e-12);
+    let check = std::process::Command::new(bin)
+        .args(["--pairs", "gather", "check"])
+        .arg(&scene)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&check.stdout);
+    assert!(text.contains("pairs: gather"), "{text}");
+}

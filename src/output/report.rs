@@ -200,6 +200,7 @@ fn machine(s: &serde_json::Value) -> String {
         "threads",
         "instruction_set",
         "passes_path",
+        "pair_sums",
         "scene_fingerprint",
         "rerun",
     ];

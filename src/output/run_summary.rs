@@ -84,6 +84,7 @@ pub fn finished(scene: &Scene, sim: &Simulation, end: Ending) -> Summary {
         // The path the run's passes took, not the one a new pipeline would.
         provenance: Provenance {
             passes_path: sim.pipeline.isa.name().into(),
+            pair_sums: sim.pipeline.pair_sums().into(),
             ..provenance(scene)
         },
         ..blank(scene)
@@ -158,6 +159,7 @@ fn provenance(scene: &Scene) -> Provenance {
         cores: crate::workers::cores(),
         instruction_set: instruction_set(),
         passes_path: crate::lanes::Isa::chosen().name().into(),
+        pair_sums: crate::pipeline::chosen_pair_sums().into(),
         rerun,
     }
 }

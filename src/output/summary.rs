@@ -121,6 +121,11 @@ pub struct Provenance {
     /// (`--isa`, `crate::lanes`).
     #[serde(default)]
     pub passes_path: String,
+    /// How the continuity and momentum passes summed pairs: "once" or
+    /// "gather" (`--pairs`, `crate::pipeline`); absent before 17 December
+    /// 2026, when every pass was a gather.
+    #[serde(default)]
+    pub pair_sums: String,
     /// The command that reruns it.
     pub rerun: String,
 }

@@ -83,9 +83,10 @@ pub fn describe(scene: &Scene) -> String {
         s += &format!("warning      {w}\n");
     }
     s += &format!(
-        "passes       {} (on the {} path)\n",
+        "passes       {} (on the {} path; pairs: {})\n",
         pipeline.terms().join(", "),
-        pipeline.isa.name()
+        pipeline.isa.name(),
+        pipeline.pair_sums()
     );
     s += &format!("series       {}\n", scene.series_columns().join(", "));
     for c in &scene.comparisons {
