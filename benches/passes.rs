@@ -21,10 +21,14 @@
 //!
 //! A LANS step runs `filter_lans` and a LANS momentum pass where an NS step
 //! runs `momentum_ns`. Throughput of a neighbour pass (continuity, filter,
-//! momentum, boundary) is in pair evaluations per second: one element = one
-//! entry of the neighbour list the pass walks (self pair and skin
+//! momentum, boundary) is in ordered pairs (a, b) summed per second: one
+//! element = one entry of the full neighbour list (self pair and skin
 //! included; for the boundary passes, the entries of the wall particles),
-//! so the distance to the cores' arithmetic limit is visible. Throughput of
+//! so the distance to the cores' arithmetic limit is visible. The
+//! continuity and momentum passes take each pair once (`*_gather`: the
+//! gather over every particle's full list, `--pairs gather`), so they
+//! evaluate a pair's kernel once for two elements: their pair evaluations
+//! per second are half the throughput shown. Throughput of
 //! `eos`, `integrate` and `body_reduction` is in particles per second (one
 //! element = one particle through the pass). The scene is the still-water block of
 //! `benches/common`, with velocities at rest: the passes have no

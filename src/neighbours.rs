@@ -470,8 +470,10 @@ impl Neighbours {
         self.lanes_over(a, self.of(a), pos, &g, eta2, &mut f)
     }
 
-    /// The neighbours of a after it in the list's order (b > a): each
-    /// pair of the list once.
+    /// The neighbours of a after it in the list's order: the b > a, since
+    /// each list is in increasing index order (the candidates' three row
+    /// ranges are, and follow each other). Over all a, each pair of the
+    /// list once.
     #[inline(always)]
     pub fn after(&self, a: usize) -> &[u32] {
         let l = self.of(a);

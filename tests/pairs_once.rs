@@ -202,3 +202,22 @@ fn the_command_line_chooses_and_reports_how_pairs_are_summed() {
     let text = String::from_utf8_lossy(&check.stdout);
     assert!(text.contains("pairs: gather"), "{text}");
 }
+
+/// Each particle's list is in increasing index order, so the part after
+/// the particle itself (`Neighbours::after`) is exactly its neighbours
+/// b > a: every pair of the list once (in a dam break, with walls).
+#[test]
+fn the_neighbours_after_a_particle_are_those_of_higher_index() {
+    let sim = advanced("dam_break.rhai", &[("dx", "0.005")], 50);
+    let nb = &sim.neighbours;
+    let mut once = 0;
+    for a in 0..nb.len() {
+        let list = nb.of(a);
+        assert!(list.windows(2).all(|w| w[0] < w[1]), "list of {a}");
+        let higher: Vec<u32> = list.iter().copied().filter(|&b| b as usize > a).collect();
+        assert_eq!(nb.after(a), &higher[..], "after {a}");
+        once += higher.len();
+    }
+    // Self pairs aside, the list holds each pair twice.
+    assert_eq!(2 * once + nb.len(), nb.pairs());
+}
