@@ -191,6 +191,13 @@ fn the_command_line_chooses_and_reports_how_pairs_are_summed() {
     let (once, gather) = (summary("once"), summary("gather"));
     assert_eq!(once["provenance"]["pair_sums"], "once");
     assert_eq!(gather["provenance"]["pair_sums"], "gather");
+    let rerun = |s: &serde_json::Value| s["provenance"]["rerun"].as_str().unwrap().to_string();
+    assert!(
+        rerun(&gather).ends_with(" --pairs gather"),
+        "{}",
+        rerun(&gather)
+    );
+    assert!(!rerun(&once).contains("--pairs"), "{}", rerun(&once));
     assert_eq!(once["steps"], gather["steps"]);
     let deviation = |s: &serde_json::Value| s["max_density_deviation"].as_f64().unwrap();
     assert!((deviation(&once) - deviation(&gather)).abs() < 1e-12);

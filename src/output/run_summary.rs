@@ -150,6 +150,11 @@ fn provenance(scene: &Scene) -> Provenance {
     for (name, value) in &set {
         rerun += &format!(" --set {name}={value}");
     }
+    // The gather's sums differ by round-off: a rerun must ask for it.
+    let pair_sums = crate::pipeline::chosen_pair_sums();
+    if pair_sums != "once" {
+        rerun += &format!(" --pairs {pair_sums}");
+    }
     Provenance {
         version: env!("CARGO_PKG_VERSION").into(),
         commit: env!("SPLASHDOWN_COMMIT").into(),
