@@ -462,11 +462,6 @@ impl Neighbours {
         eta2: Option<f64>,
         mut f: impl FnMut(&Group),
     ) {
-        // Every index of the list, and a, are below n (`Indices`).
-        assert!(
-            a < self.n && pos.len() >= self.n,
-            "positions not those of the list"
-        );
         self.lanes_over(a, self.of(a), pos, &g, eta2, &mut f)
     }
 
@@ -490,10 +485,6 @@ impl Neighbours {
         eta2: Option<f64>,
         mut f: impl FnMut(&Group),
     ) {
-        assert!(
-            a < self.n && pos.len() >= self.n,
-            "positions not those of the list"
-        );
         self.lanes_over(a, self.after(a), pos, &g, eta2, &mut f)
     }
 
@@ -511,6 +502,11 @@ impl Neighbours {
         eta2: Option<f64>,
         f: &mut F,
     ) {
+        // Every index of the list, and a, are below n (`Indices`).
+        assert!(
+            a < self.n && pos.len() >= self.n,
+            "positions not those of the list"
+        );
         let xa = pos[a];
         let (full, rest) = list.as_chunks::<LANES>();
         for c in full {

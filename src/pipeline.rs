@@ -41,47 +41,18 @@ use crate::dim::Vector;
 use crate::kernel::{CubicSpline, Gaussian, Kernel, KernelKind, QuinticSpline, WendlandC2};
 use crate::lanes::{Isa, Path, Scattered, Summed, F4, LANES, V4};
 use crate::model::Model;
-use crate::neighbours::{Group, Indices, Neighbours};
+use crate::neighbours::{Indices, Neighbours};
 use crate::particles::{Kind, Particles};
 use crate::physics::eos::Eos;
 use crate::physics::lans::Filtered;
 use crate::physics::scheme::{continuity_terms, filter_terms, momentum_terms, Scheme};
-use crate::physics::{Fields, Own, Pair, PairTerm, Shares};
+use crate::physics::{Fields, Own, Pair, PairTerm};
 use crate::scene::Scene;
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicBool, Ordering};
 
-/// How new pipelines sum the continuity and momentum passes' pairs (the
-/// command line's `--pairs`): false = each pair once (the default), true
-/// = the gather over every particle's full list.
-static GATHER: AtomicBool = AtomicBool::new(false);
-
-/// The names `--pairs` takes.
-pub const PAIR_SUMS: [&str; 2] = ["once", "gather"];
-
-/// Sets how new pipelines sum pairs, for the rest of the process: "once"
-/// (each pair once, for both particles) or "gather" (every particle over
-/// its full list, as before 17 December 2026). The two differ by
-/// round-off in each pass.
-pub fn choose_pair_sums(name: &str) -> Result<(), String> {
-    let gather = match name {
-        "once" => false,
-        "gather" => true,
-        other => {
-            return Err(format!(
-                "unknown way to sum pairs {other:?}: use one of {}",
-                PAIR_SUMS.join(", ")
-            ))
-        }
-    };
-    GATHER.store(gather, Ordering::Relaxed);
-    Ok(())
-}
-
-/// How new pipelines sum pairs: "once" or "gather" (`choose_pair_sums`).
-pub fn chosen_pair_sums() -> &'static str {
-    PAIR_SUMS[GATHER.load(Ordering::Relaxed) as usize]
-}
+mod pairs_once;
+pub use pairs_once::{choose_pair_sums, chosen_pair_sums, PAIR_SUMS};
+use pairs_once::{sum_each_pair_once, GATHER};
 
 /// Particles per rayon task: large enough to amortise scheduling.
 const CHUNK: usize = 256;
@@ -199,7 +170,7 @@ impl Pipeline {
             vel_seen: Vec::new(),
             extrapolated: Vec::new(),
             isa: Isa::chosen(),
-            each_pair_once: !GATHER.load(Ordering::Relaxed),
+            each_pair_once: !GATHER.load(std::sync::atomic::Ordering::Relaxed),
         }
     }
 
@@ -460,151 +431,6 @@ fn continuity<P: Path, K: Kernel, T: PairTerm<f64>>(
             )
         });
     ps.drho = drho;
-}
-
-/// A pass's sums over each pair of the list once (`Neighbours::after`):
-/// for every particle a, the summands of its pairs (a, b) with b > a, for
-/// a and for b (`PairTerm::mutual`), added to `q` and `s` (zeroed here)
-/// at a's and at b's slots; `own(a)` gives a's values, `kernel` the
-/// kernel factor of a group from r^2, and `pair(own, group)` the pass's
-/// (u_ab, grad_a W_ab) of a group.
-///
-/// The particles are taken grid row by grid row. The cells are as wide as
-/// the list's radius, so a's neighbours b > a lie in a's row or the next
-/// one: the rows of one parity, each with the row above it, are disjoint
-/// windows of the arrays, summed in parallel, the even rows first, then
-/// the odd ones. Each slot receives its shares in an order the list fixes
-/// (the rows in turn, each in index order), whatever the thread count.
-/// Against the gather over each particle's full list the sums differ by
-/// round-off only; each pair's kernel and gradient are computed once
-/// instead of twice.
-#[allow(clippy::too_many_arguments)]
-fn sum_each_pair_once<P: Path, Q: Scattered, T: PairTerm<Q>>(
-    terms: &T,
-    f: &Fields,
-    nb: &Neighbours,
-    eta2: f64,
-    q: &mut [Q],
-    s: &mut [T::Sum],
-    own: impl Fn(usize) -> Own + Sync,
-    kernel: impl Fn(&[f64; LANES]) -> [f64; LANES] + Sync,
-    pair: impl Fn(&Own, &Group) -> (V4, V4) + Sync,
-) where
-    T::Sum: Scattered,
-{
-    q.fill(Q::default());
-    s.fill(T::Sum::default());
-    let rows = nb.grid.row_starts();
-    for parity in 0..2 {
-        let windows = row_windows(q, &rows, parity)
-            .into_iter()
-            .zip(row_windows(s, &rows, parity).into_iter().map(|w| w.2));
-        let windows: Vec<_> = windows.collect();
-        windows.into_par_iter().for_each(|((base, end, q), s)| {
-            P::run(
-                #[inline(always)]
-                || {
-                    for a in base..end {
-                        pairs_once_of(terms, f, nb, eta2, &own(a), base, q, s, &kernel, &pair);
-                    }
-                },
-            )
-        });
-    }
-}
-
-/// The windows of `v` for the rows r = parity, parity + 2, ... of a grid
-/// whose rows start at `rows` (`Grid::row_starts`): (the first particle
-/// of row r, the end of row r, `v` over rows r and r + 1). They are
-/// disjoint.
-fn row_windows<'v, T>(
-    v: &'v mut [T],
-    rows: &[usize],
-    parity: usize,
-) -> Vec<(usize, usize, &'v mut [T])> {
-    let nrows = rows.len() - 1;
-    let mut out = Vec::with_capacity(nrows / 2 + 1);
-    // `rest` is v from particle `offset` on.
-    let (mut rest, mut offset) = (v, 0);
-    let mut r = parity;
-    while r < nrows {
-        let (start, end) = (rows[r], rows[(r + 2).min(nrows)]);
-        let (_, tail) = rest.split_at_mut(start - offset);
-        let (window, tail) = tail.split_at_mut(end - start);
-        out.push((start, rows[r + 1], window));
-        (rest, offset) = (tail, end);
-        r += 2;
-    }
-    out
-}
-
-/// One particle of `sum_each_pair_once`: its pairs (a, b), b > a, in
-/// groups of `LANES`, a's shares summed in lanes and added to its slot at
-/// the end, each b's added to b's slot group by group. `q` and `s` are
-/// the window that starts at particle `base`.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn pairs_once_of<Q: Scattered, T: PairTerm<Q>>(
-    terms: &T,
-    f: &Fields,
-    nb: &Neighbours,
-    eta2: f64,
-    own: &Own,
-    base: usize,
-    q: &mut [Q],
-    s: &mut [T::Sum],
-    kernel: &impl Fn(&[f64; LANES]) -> [f64; LANES],
-    pair: &impl Fn(&Own, &Group) -> (V4, V4),
-) where
-    T::Sum: Scattered,
-{
-    let a = own.a;
-    // The window holds a and every b > a of its list (the rows'
-    // invariant), so the slots below are in bounds.
-    let last = nb.after(a).last().map_or(a, |&b| b as usize);
-    assert!(
-        base <= a && last < base + q.len() && q.len() == s.len(),
-        "a neighbour outside its row window"
-    );
-    let (mut qa, mut sa) = (Q::Lanes::default(), <T::Sum as Summed>::Lanes::default());
-    nb.for_each_lanes_after(
-        a,
-        f.pos,
-        #[inline(always)]
-        |r2| (*kernel)(r2),
-        T::READS_INV_R2.then_some(eta2),
-        #[inline(always)]
-        |g| {
-            let (u_ab, grad) = (*pair)(own, g);
-            let p = Pair {
-                b: g.b,
-                r_ab: g.r_ab,
-                r2: g.r2,
-                u_ab,
-                grad,
-                w: F4::splat(0.0),
-                inv_r2_eta2: g.inv_r2_eta2,
-            };
-            let (mut qb, mut sb) = (Q::Lanes::default(), <T::Sum as Summed>::Lanes::default());
-            let mut sh = Shares {
-                q: &mut qa,
-                s: &mut sa,
-                qb: &mut qb,
-                sb: &mut sb,
-            };
-            terms.mutual(f, own, &p, &mut sh);
-            for j in 0..g.len {
-                let i = g.b.index(j) - base;
-                // SAFETY: i < q.len() = s.len() (asserted above: b <= last).
-                unsafe {
-                    q.get_unchecked_mut(i).add_lane(&qb, j);
-                    s.get_unchecked_mut(i).add_lane(&sb, j);
-                }
-            }
-        },
-    );
-    q[a - base].add(Q::total(&qa));
-    s[a - base].add(T::Sum::total(&sa));
 }
 
 /// d rho_a / dt: the continuity pass for one particle.
