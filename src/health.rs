@@ -135,14 +135,11 @@ fn scan_run(ps: &Particles, rho0: f64, run: std::ops::Range<usize>) -> Scan {
 
 /// The first moving particle outside the box [x0, y0, x1, y1].
 pub fn first_escaped(ps: &Particles, domain: &[f64; 4]) -> Option<usize> {
-    (0..ps.len())
-        .into_par_iter()
-        .with_min_len(CHUNK)
-        .find_first(|&i| {
-            let x = ps.pos[i];
-            crate::boundary::moves(ps.kind[i])
-                && !(x.x >= domain[0] && x.x <= domain[2] && x.y >= domain[1] && x.y <= domain[3])
-        })
+    first_where(ps.len(), |i| {
+        let x = ps.pos[i];
+        crate::boundary::moves(ps.kind[i])
+            && !(x.x >= domain[0] && x.x <= domain[2] && x.y >= domain[1] && x.y <= domain[3])
+    })
 }
 
 /// The first moving particle more than `depth` deep in the tank's walls
@@ -153,12 +150,20 @@ pub fn first_through_wall(
     faces: &crate::boundary::Faces,
     depth: f64,
 ) -> Option<usize> {
-    (0..ps.len())
+    first_where(ps.len(), |i| {
+        crate::boundary::moves(ps.kind[i]) && faces.depth_in_walls(&ps.pos[i]) > depth
+    })
+}
+
+/// The first i < n where `hit(i)`: runs of `CHUNK` particles in
+/// parallel, each a plain loop, the first run with a hit deciding. (Rayon's
+/// `find_first` over the particles themselves tests its shared state at
+/// every particle: 6 % of the seed case's samples at dx = 1 cm, for two
+/// scans a step.)
+fn first_where(n: usize, hit: impl Fn(usize) -> bool + Sync) -> Option<usize> {
+    (0..n.div_ceil(CHUNK))
         .into_par_iter()
-        .with_min_len(1024)
-        .find_first(|&i| {
-            crate::boundary::moves(ps.kind[i]) && faces.depth_in_walls(&ps.pos[i]) > depth
-        })
+        .find_map_first(|c| (c * CHUNK..((c + 1) * CHUNK).min(n)).find(|&i| hit(i)))
 }
 
 /// A particle's description for a diagnosis.
