@@ -287,7 +287,7 @@ fn a_damaged_checkpoint_is_refused_and_the_one_before_it_used() {
 }
 
 #[test]
-fn resume_refuses_another_scene_and_a_folder_without_checkpoints() {
+fn resume_refuses_another_scene_other_pair_sums_and_a_folder_without_checkpoints() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("run");
     let short = ("dam_break.rhai", &["dx=0.004", "t_end=0.01"][..]);
@@ -312,6 +312,26 @@ fn resume_refuses_another_scene_and_a_folder_without_checkpoints() {
     assert!(
         stderr.contains("dam_break.rhai"),
         "names the scene: {stderr}"
+    );
+
+    // The checkpoints were written summing each pair once (the default):
+    // a resume that would take the gather is refused, since the two
+    // differ by round-off.
+    let out = command(
+        short,
+        &["--pairs", "gather", "--resume", dir.to_str().unwrap()],
+    )
+    .output()
+    .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("--pairs once"),
+        "names the checkpoint's way: {stderr}"
+    );
+    assert!(
+        stderr.contains("hint: resume with --pairs once"),
+        "{stderr}"
     );
 
     let empty = tmp.path().join("empty");

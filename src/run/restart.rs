@@ -112,6 +112,10 @@ pub(super) fn resume<'a>(
             if d.u64()? != fingerprint(scene) {
                 return Err("mismatch".into());
             }
+            let pairs = d.str()?;
+            if pairs != crate::pipeline::chosen_pair_sums() {
+                return Err(format!("pairs {pairs}"));
+            }
             let bytes = d.u64()?;
             let rows = d.u64()?;
             let schedule = Schedule::restore(d)?;
@@ -155,6 +159,19 @@ pub(super) fn resume<'a>(
                     ),
                 )
                 .hint("resume with the scene file and --set values of the interrupted run, or start afresh without --resume")
+                .into());
+            }
+            Err(e) if e.starts_with("pairs ") => {
+                let pairs = &e["pairs ".len()..];
+                return Err(InputError::new(
+                    &scene.file,
+                    format!(
+                        "--resume: {} was written by a run that summed pairs with --pairs {pairs}, this one sums them with --pairs {}; the two differ by round-off, so the resumed run would not continue bit for bit",
+                        path.display(),
+                        crate::pipeline::chosen_pair_sums()
+                    ),
+                )
+                .hint(format!("resume with --pairs {pairs}"))
                 .into());
             }
             Err(e) => problems.push(format!("{}: {e}", path.display())),

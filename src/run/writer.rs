@@ -198,6 +198,9 @@ impl Writer<'_> {
         let name = checkpoint::file_name(sim.steps);
         let mut e = Encoder::create(&folder, &name).map_err(|err| Error::io(&folder, err))?;
         e.u64(fingerprint(self.scene));
+        // How the passes summed pairs (`--pairs`): a resume must sum them
+        // the same way to continue bit for bit.
+        e.str(sim.pipeline.pair_sums());
         e.u64(self.series.bytes()?);
         e.u64(self.series.rows.len() as u64);
         s.save(&mut e, wall);
