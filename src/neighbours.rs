@@ -311,6 +311,57 @@ struct Block {
     index: Vec<u32>,
 }
 
+/// Appends to `index` the candidates b in `range` with |x_a - x_b|^2 <
+/// `radius2`, in index order. The candidates are tested `LANES` at a time,
+/// lane by lane with the arithmetic of `Vector::norm_squared` (so the list
+/// is the one a test of each candidate makes). Room for every candidate is
+/// reserved first; a group with none inside writes nothing, one with all
+/// inside writes its four, and any other writes each candidate and advances
+/// the end past those inside, without a branch. Inside and outside come in
+/// runs along a row, so most groups take one of the first two. (Pushing
+/// candidate by candidate through a filter took twice as long as a sweep
+/// that only counts them: 26 against 12.5 ms at 160k particles,
+/// `benches/neighbours.rs`.)
+#[inline(always)]
+fn push_within(
+    index: &mut Vec<u32>,
+    pos: &[Vector],
+    xa: Vector,
+    range: Range<usize>,
+    radius2: f64,
+) {
+    let inside = |x: &Vector| {
+        let d = xa - x;
+        d.x * d.x + d.y * d.y < radius2
+    };
+    let candidates = &pos[range.clone()];
+    index.reserve(candidates.len());
+    let len = index.len();
+    let room = &mut index.spare_capacity_mut()[..candidates.len()];
+    let mut k = 0;
+    let mut b = range.start as u32;
+    let mut groups = candidates.chunks_exact(LANES);
+    for g in &mut groups {
+        let hit: [bool; LANES] = std::array::from_fn(|j| inside(&g[j]));
+        let all = hit.iter().all(|&h| h);
+        if all || hit.iter().any(|&h| h) {
+            for (j, &h) in hit.iter().enumerate() {
+                room[k].write(b + j as u32);
+                k += h as usize;
+            }
+        }
+        b += LANES as u32;
+    }
+    for x in groups.remainder() {
+        room[k].write(b);
+        k += inside(x) as usize;
+        b += 1;
+    }
+    // SAFETY: the first k slots past `len` were written above, and k is at
+    // most the candidates' count, which was reserved.
+    unsafe { index.set_len(len + k) };
+}
+
 impl Neighbours {
     /// Sorts `ps` by cell (see `Grid::build`) and lists the neighbours of
     /// every particle within `radius`. Returns the list and the sorting
@@ -356,22 +407,8 @@ impl Neighbours {
                 index.clear();
                 start.push(0u32);
                 for a in blk * BLOCK..((blk + 1) * BLOCK).min(n) {
-                    // The candidates within the radius, in candidate order.
-                    // A filter (a branch, but a predictable one: inside and
-                    // outside come in runs along a row) builds the list
-                    // twice as fast as writing every candidate and
-                    // advancing the count branch-free (5.0 against 2.6 ms
-                    // at 10k particles, `benches/neighbours.rs`
-                    // `list_rebuild`).
-                    let xa = pos[a];
                     for range in grid.candidates(a) {
-                        let (lo, hi) = (range.start, range.end);
-                        index.extend(
-                            (lo..hi)
-                                .zip(&pos[lo..hi])
-                                .filter(|(_, x)| (xa - *x).norm_squared() < radius2)
-                                .map(|(b, _)| b as u32),
-                        );
+                        push_within(index, pos, pos[a], range, radius2);
                     }
                     start.push(index.len() as u32);
                 }
