@@ -315,13 +315,13 @@ struct Block {
 /// `radius2`, in index order. The candidates are tested `LANES` at a time,
 /// lane by lane with the arithmetic of `Vector::norm_squared` (so the list
 /// is the one a test of each candidate makes). Room for every candidate is
-/// reserved first; a group with none inside writes nothing, one with all
-/// inside writes its four, and any other writes each candidate and advances
-/// the end past those inside, without a branch. Inside and outside come in
-/// runs along a row, so most groups take one of the first two. (Pushing
-/// candidate by candidate through a filter took twice as long as a sweep
-/// that only counts them: 26 against 12.5 ms at 160k particles,
-/// `benches/neighbours.rs`.)
+/// reserved first; a group with none inside writes nothing (inside and
+/// outside come in runs along a row, so that branch is predictable), any
+/// other writes each of its candidates and advances the end past those
+/// inside, without a branch. (Pushing candidate by candidate through a
+/// filter took more than twice as long as a sweep that only counts them:
+/// about 33 against 12.5 ms at 160k particles, `benches/neighbours.rs`;
+/// this takes about 20-23.)
 #[inline(always)]
 fn push_within(
     index: &mut Vec<u32>,
@@ -343,8 +343,7 @@ fn push_within(
     let mut groups = candidates.chunks_exact(LANES);
     for g in &mut groups {
         let hit: [bool; LANES] = std::array::from_fn(|j| inside(&g[j]));
-        let all = hit.iter().all(|&h| h);
-        if all || hit.iter().any(|&h| h) {
+        if hit.iter().any(|&h| h) {
             for (j, &h) in hit.iter().enumerate() {
                 room[k].write(b + j as u32);
                 k += h as usize;
