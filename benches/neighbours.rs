@@ -13,6 +13,9 @@
 //! - `list_rebuild`: `Neighbours::rebuild`, what a run pays per rebuild:
 //!   the grid, the permutation and the list, into the storage of the last
 //!   build.
+//! - `list_rebuild_each_pair_once`: the same, for a list that holds each
+//!   pair once (`Neighbours::set_after_only`: the b > a of each a, which
+//!   is all a run reads when every pass takes each pair once).
 //! - `cell_sweep`: one parallel gather over the three candidate ranges of
 //!   `Grid::candidates`, testing every distance and counting the pairs
 //!   within the kernel support: the loop skeleton of a pass that searches
@@ -66,6 +69,11 @@ fn neighbours(c: &mut Criterion) {
         let (mut again, mut reused) = (ps.clone(), list.clone());
         group.bench_function(BenchmarkId::new("list_rebuild", n), |b| {
             b.iter(|| reused.rebuild(black_box(&mut again), radius))
+        });
+        let (mut again, mut once) = (ps.clone(), Neighbours::default());
+        once.set_after_only(true);
+        group.bench_function(BenchmarkId::new("list_rebuild_each_pair_once", n), |b| {
+            b.iter(|| once.rebuild(black_box(&mut again), radius))
         });
         group.bench_function(BenchmarkId::new("cell_sweep", n), |b| {
             b.iter(|| count_pairs(black_box(ps), &list.grid, *support))

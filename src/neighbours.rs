@@ -292,6 +292,14 @@ const BLOCK: usize = 1 << BLOCK_BITS;
 /// which vanish beyond the support, so the passes need no distance test.
 /// Storage is compressed rows in blocks of `BLOCK` particles, each block
 /// built by one task and kept as it was built (no copy into one array).
+///
+/// A list can hold each pair once instead (`set_after_only`): for every
+/// particle a only the b > a, which are all a scene needs when every pass
+/// that walks the list takes each pair once (`Pipeline::reads_each_pair_once`).
+/// Each row is then exactly `after` of the full list, in its order, so the
+/// passes give the same bits; the list takes half the memory and half the
+/// build (a's row from a on, and the row above: the candidates below a are
+/// never tested).
 #[derive(Clone, Debug, Default)]
 pub struct Neighbours {
     /// The cell grid of the build (cells of size `radius`), for point queries.
@@ -301,6 +309,8 @@ pub struct Neighbours {
     n: usize,
     /// Support plus skin (m).
     radius: f64,
+    /// Whether each row holds only the b > a (`set_after_only`).
+    after_only: bool,
 }
 
 /// The rows of `BLOCK` consecutive particles: the neighbours of the i-th
@@ -392,6 +402,7 @@ impl Neighbours {
     /// positions sorted by the grid, into this list's blocks.
     fn fill(&mut self, grid: Grid, pos: &[Vector]) {
         use rayon::prelude::*;
+        let after_only = self.after_only;
         let radius = grid.radius();
         let radius2 = radius * radius;
         let n = pos.len();
@@ -406,8 +417,16 @@ impl Neighbours {
                 index.clear();
                 start.push(0u32);
                 for a in blk * BLOCK..((blk + 1) * BLOCK).min(n) {
-                    for range in grid.candidates(a) {
-                        push_within(index, pos, pos[a], range, radius2);
+                    let [below, row, above] = grid.candidates(a);
+                    if after_only {
+                        // a lies in its own row's range; the row below
+                        // holds only b < a.
+                        push_within(index, pos, pos[a], a + 1..row.end, radius2);
+                        push_within(index, pos, pos[a], above, radius2);
+                    } else {
+                        for range in [below, row, above] {
+                            push_within(index, pos, pos[a], range, radius2);
+                        }
                     }
                     start.push(index.len() as u32);
                 }
@@ -437,9 +456,45 @@ impl Neighbours {
         self.len() == 0
     }
 
-    /// Total number of (ordered) pairs held, self pairs included.
+    /// Total number of entries held: the ordered pairs (self pairs
+    /// included) of a full list, each pair once of a list after a only.
     pub fn pairs(&self) -> usize {
         self.blocks.iter().map(|b| b.index.len()).sum()
+    }
+
+    /// The ordered pairs (a, b) within the list's radius, self pairs
+    /// included, whichever way the list holds them: the full list's
+    /// entries (the test of a pair is symmetric, so a list after a only
+    /// holds each of them but the self pairs exactly once).
+    pub fn ordered_pairs(&self) -> usize {
+        if self.after_only {
+            2 * self.pairs() + self.n
+        } else {
+            self.pairs()
+        }
+    }
+
+    /// Has the list hold, from its next build on, only the neighbours b > a
+    /// of each particle a (each pair once), or every neighbour (the
+    /// default). A change empties the list, which must then be rebuilt.
+    pub fn set_after_only(&mut self, yes: bool) {
+        if yes != self.after_only {
+            *self = Neighbours {
+                after_only: yes,
+                ..Neighbours::default()
+            };
+        }
+    }
+
+    /// Whether the list holds only the b > a of each a (`set_after_only`).
+    pub fn after_only(&self) -> bool {
+        self.after_only
+    }
+
+    /// The list on positions already sorted by `grid`'s order, into this
+    /// list (keeping what it holds: `set_after_only`).
+    pub fn refill(&mut self, grid: Grid, pos: &[Vector]) {
+        self.fill(grid, pos);
     }
 
     /// Bytes held by the list and its grid.
@@ -450,9 +505,21 @@ impl Neighbours {
         4 * rows + self.grid.bytes()
     }
 
-    /// The neighbours of particle a (indices into the sorted arrays).
+    /// The neighbours of particle a (indices into the sorted arrays), of a
+    /// full list: a list that holds each pair once has no such row (a
+    /// caller that asks is a defect, and stops here).
     #[inline(always)]
     pub fn of(&self, a: usize) -> &[u32] {
+        assert!(
+            !self.after_only,
+            "a list of each pair once read as a full list"
+        );
+        self.row(a)
+    }
+
+    /// The entries held for particle a.
+    #[inline(always)]
+    fn row(&self, a: usize) -> &[u32] {
         let block = &self.blocks[a >> BLOCK_BITS];
         let i = a & (BLOCK - 1);
         &block.index[block.start[i] as usize..block.start[i + 1] as usize]
@@ -507,7 +574,10 @@ impl Neighbours {
     /// list once.
     #[inline(always)]
     pub fn after(&self, a: usize) -> &[u32] {
-        let l = self.of(a);
+        let l = self.row(a);
+        if self.after_only {
+            return l;
+        }
         &l[l.partition_point(|&b| b as usize <= a)..]
     }
 

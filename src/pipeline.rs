@@ -180,6 +180,22 @@ impl Pipeline {
         PAIR_SUMS[!self.each_pair_once as usize]
     }
 
+    /// Whether every pass that walks the neighbour list takes each pair
+    /// once (`sum_each_pair_once`): no filter pass, no boundary pass that
+    /// sums over a particle's neighbours (Adami's), and continuity and
+    /// momentum terms that all take pairs once. The simulation then keeps
+    /// a list of each pair once (`Neighbours::set_after_only`).
+    pub fn reads_each_pair_once(&self) -> bool {
+        let scheme = self.scheme;
+        let continuity = continuity_terms!(scheme, |terms| mutual::<f64, _>(&terms));
+        let momentum = momentum_terms!(scheme, |terms| mutual::<Vector, _>(&terms));
+        self.each_pair_once
+            && continuity
+            && momentum
+            && self.scheme.filter.is_none()
+            && !self.boundary.reads_neighbour_rows()
+    }
+
     /// Whether the viscous term runs (mu > 0).
     pub fn viscous(&self) -> bool {
         self.scheme.viscosity.is_some()
@@ -359,6 +375,11 @@ impl Pipeline {
             ubar: &self.ubar,
         }
     }
+}
+
+/// Whether all of `terms` take each pair once (`PairTerm::MUTUAL`).
+fn mutual<Q: Summed, T: PairTerm<Q>>(_terms: &T) -> bool {
+    T::MUTUAL
 }
 
 /// Whether any of `terms` reads V_b.

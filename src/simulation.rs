@@ -184,8 +184,27 @@ impl Simulation {
             ));
         }
         sim.body_reach = body_reach(&sim.particles, sim.bodies.len());
+        sim.neighbours
+            .set_after_only(sim.pipeline.reads_each_pair_once());
         sim.energy0 = sim.energy().total();
         sim
+    }
+
+    /// Has the continuity and momentum passes take each pair once (the
+    /// default) or gather over every particle's full list
+    /// (`Pipeline::each_pair_once`), and holds the neighbour list the
+    /// passes then read (`Neighbours::set_after_only`), rebuilt on the
+    /// positions the current one was built on: the same pairs.
+    pub fn set_each_pair_once(&mut self, yes: bool) {
+        self.pipeline.each_pair_once = yes;
+        let after_only = self.pipeline.reads_each_pair_once();
+        if after_only != self.neighbours.after_only() && !self.built_on.is_empty() {
+            let grid = self.neighbours.grid.clone();
+            self.neighbours.set_after_only(after_only);
+            self.neighbours.refill(grid, &self.built_on);
+        } else {
+            self.neighbours.set_after_only(after_only);
+        }
     }
 
     /// Writes the whole state of the run into a checkpoint: everything a
@@ -281,7 +300,7 @@ impl Simulation {
         if order.iter().enumerate().any(|(i, &o)| o as usize != i) {
             return Err("its neighbour-list positions are not in cell order".into());
         }
-        sim.neighbours = Neighbours::on_sorted(grid, &sim.built_on);
+        sim.neighbours.refill(grid, &sim.built_on);
         // The gravity of the tank's frame at the checkpoint's time, as the
         // last momentum pass left it.
         sim.tank_frame().map_err(|e| e.reason)?;

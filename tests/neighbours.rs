@@ -154,3 +154,44 @@ fn verlet_list_holds_every_pair_within_the_support_until_half_the_skin() {
     }
     assert_eq!(missing, 0, "pairs within the support missing from the list");
 }
+
+/// A list that holds each pair once (`Neighbours::set_after_only`) holds,
+/// for every particle, exactly the full list's neighbours after it, in
+/// their order; it counts the full list's ordered pairs, takes less
+/// memory, and refuses to be read as a full list.
+#[test]
+fn a_list_of_each_pair_once_holds_the_full_lists_later_neighbours() {
+    use splashdown::neighbours::Neighbours;
+    use splashdown::particles::{Kind, Particles};
+    let mut rng = Lcg(5);
+    let mut ps = Particles::default();
+    for _ in 0..3000 {
+        // Clustered at one end, sparse at the other, with empty cells.
+        let u = rng.next();
+        let x = Vector::new(u * u * 1.3, rng.next() * 0.7);
+        ps.push(Kind::Fluid, x, 1000.0, 1.0);
+    }
+    let radius = 0.06;
+    let (full, _) = Neighbours::build(&mut ps, radius);
+    let mut once = Neighbours::default();
+    once.set_after_only(true);
+    once.refill(full.grid.clone(), &ps.pos);
+    assert!(once.after_only() && !full.after_only());
+    let mut held = 0;
+    for a in 0..ps.len() {
+        assert_eq!(once.after(a), full.after(a), "particle {a}");
+        assert!(once.after(a).iter().all(|&b| b as usize > a));
+        held += once.after(a).len();
+    }
+    assert_eq!(once.pairs(), held);
+    assert_eq!(once.ordered_pairs(), full.pairs());
+    assert_eq!(2 * held + ps.len(), full.pairs());
+    assert!(
+        once.bytes() < full.bytes() * 6 / 10,
+        "{} of {} bytes",
+        once.bytes(),
+        full.bytes()
+    );
+    let read_as_full = std::panic::catch_unwind(|| once.of(0).len());
+    assert!(read_as_full.is_err());
+}

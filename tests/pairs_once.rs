@@ -26,7 +26,7 @@ fn advanced(name: &str, set: &[(&str, &str)], steps: usize) -> Simulation {
 /// The density rates and accelerations of one continuity and one
 /// momentum pass on `sim`'s state, each pair once or not.
 fn rates(sim: &mut Simulation, each_pair_once: bool) -> (Vec<f64>, Vec<Vector>) {
-    sim.pipeline.each_pair_once = each_pair_once;
+    sim.set_each_pair_once(each_pair_once);
     let (ps, nb) = (&mut sim.particles, &sim.neighbours);
     sim.pipeline.continuity(ps, nb);
     sim.pipeline.momentum(ps, nb);
@@ -191,6 +191,21 @@ fn the_command_line_chooses_and_reports_how_pairs_are_summed() {
     let (once, gather) = (summary("once"), summary("gather"));
     assert_eq!(once["provenance"]["pair_sums"], "once");
     assert_eq!(gather["provenance"]["pair_sums"], "gather");
+    // NS with DBC walls: taken once, the list holds each pair once; the
+    // gather reads whole rows. Either counts the full list's pairs.
+    assert_eq!(once["neighbour_list"], "each_pair_once");
+    assert_eq!(gather["neighbour_list"], "full");
+    assert_eq!(
+        once["neighbours_per_particle"],
+        gather["neighbours_per_particle"]
+    );
+    let bytes = |s: &serde_json::Value| s["neighbour_list_bytes"].as_f64().unwrap();
+    assert!(
+        bytes(&once) < 0.6 * bytes(&gather),
+        "{} {}",
+        bytes(&once),
+        bytes(&gather)
+    );
     let rerun = |s: &serde_json::Value| s["provenance"]["rerun"].as_str().unwrap().to_string();
     assert!(
         rerun(&gather).ends_with(" --pairs gather"),

@@ -76,8 +76,10 @@ pub fn finished(scene: &Scene, sim: &Simulation, end: Ending) -> Summary {
         },
         neighbour_builds: sim.rebuilds,
         wall_corrections: sim.wall_corrections,
-        neighbours_per_particle: sim.neighbours.pairs() as f64 / sim.neighbours.len().max(1) as f64,
+        neighbours_per_particle: sim.neighbours.ordered_pairs() as f64
+            / sim.neighbours.len().max(1) as f64,
         neighbour_list_bytes: sim.neighbours.bytes() as u64,
+        neighbour_list: list_kind(sim.neighbours.after_only()),
         checkpoints_written: end.checkpoints_written,
         resumed_from: end.resumed_from,
         outputs: end.outputs,
@@ -89,6 +91,11 @@ pub fn finished(scene: &Scene, sim: &Simulation, end: Ending) -> Summary {
         },
         ..blank(scene)
     }
+}
+
+/// `Summary::neighbour_list` of a list that holds each pair once or not.
+fn list_kind(after_only: bool) -> String {
+    if after_only { "each_pair_once" } else { "full" }.into()
 }
 
 /// The summary of a run of `scene` that has not taken a step: what the
@@ -129,6 +136,7 @@ pub fn blank(scene: &Scene) -> Summary {
         wall_corrections: 0,
         neighbours_per_particle: 0.0,
         neighbour_list_bytes: 0,
+        neighbour_list: list_kind(crate::pipeline::Pipeline::new(scene).reads_each_pair_once()),
         checkpoints_written: 0,
         resumed_from: None,
         outputs: Vec::new(),

@@ -178,9 +178,13 @@ pub struct Summary {
     #[serde(default)]
     pub wall_corrections: u64,
     /// Mean list length per particle (self included) at the last build,
-    /// and the list's memory at that build (bytes).
+    /// counted as a full list would hold them whichever way the list
+    /// holds them, and the list's memory at that build (bytes).
     pub neighbours_per_particle: f64,
     pub neighbour_list_bytes: u64,
+    /// How the list held its pairs: "each_pair_once" (only the b > a of
+    /// each a, when every pass takes pairs once) or "full".
+    pub neighbour_list: String,
     /// Restart checkpoints written by the run (all its sessions).
     pub checkpoints_written: u64,
     /// The checkpoint this session resumed from (`--resume`), if any.
