@@ -26,7 +26,7 @@ struct Cli {
     /// summary.json `provenance.passes_path` and `check` say which ran.
     #[arg(long, global = true, value_name = "PATH", default_value = "auto")]
     isa: String,
-    /// How the continuity and momentum passes sum pairs: "once" (each
+    /// How the continuity, momentum and filter passes sum pairs: "once" (each
     /// pair once, for both of its particles; the default) or "gather"
     /// (every particle over its full list). They differ by round-off;
     /// summary.json `provenance.pair_sums` and `check` say which ran.

@@ -9,7 +9,7 @@
 //! - each pair once (`sum_each_pair_once`, docs/method.md eq. 1.6): over
 //!   a's neighbours b > a, a's share of each pair summed for a and b's
 //!   added to b's slot, grid row by grid row in two parities of disjoint
-//!   windows. The continuity and momentum passes take pairs once when all
+//!   windows. The continuity, momentum and filter passes take pairs once when all
 //!   their terms can (`PairTerm::MUTUAL`, `Pipeline::each_pair_once`);
 //!   each pair's kernel gradient is then computed once instead of twice.
 //!
@@ -22,7 +22,8 @@
 //!    density diffusion (delta-SPH) its term is summed in the same sweep;
 //! 2. `eos`: P_a from rho_a (eq. 8), and P_a / rho_a^2 for the momentum sum;
 //! 3. `filter` (LANS or XSPH only): a neighbour sweep for the filtered
-//!    velocity ubar (eq. 15) and the XSPH correction;
+//!    velocity ubar (eq. 15) and the XSPH correction (each pair once, the
+//!    self pair added after);
 //! 4. `momentum`: a neighbour sweep summing the pressure and viscous terms
 //!    of eq. 7, gravity for fluid particles, and where the model asks for
 //!    them Monaghan's artificial viscosity and the LANS term (eq. 17).
@@ -138,7 +139,7 @@ pub struct Pipeline {
     extrapolated: Vec<Option<boundary::Extrapolated>>,
     /// The instructions the passes run on (`crate::lanes`).
     pub isa: Isa,
-    /// Whether the continuity and momentum passes take each pair of the
+    /// Whether the continuity, momentum and filter passes take each pair of the
     /// list once, for both of its particles, where all their terms can
     /// (`PairTerm::MUTUAL`; the default, unless `--pairs gather`): the same
     /// sums as the gather over every particle's full list, to round-off.
@@ -174,25 +175,27 @@ impl Pipeline {
         }
     }
 
-    /// How the continuity and momentum passes sum pairs: "once" or
+    /// How the continuity, momentum and filter passes sum pairs: "once" or
     /// "gather" (`each_pair_once`, `--pairs`).
     pub fn pair_sums(&self) -> &'static str {
         PAIR_SUMS[!self.each_pair_once as usize]
     }
 
     /// Whether every pass that walks the neighbour list takes each pair
-    /// once (`sum_each_pair_once`): no filter pass, no boundary pass that
-    /// sums over a particle's neighbours (Adami's), and continuity and
-    /// momentum terms that all take pairs once. The simulation then keeps
+    /// once (`sum_each_pair_once`): continuity, momentum and filter terms
+    /// that all take pairs once, and no boundary pass that sums over a
+    /// particle's neighbours (Adami's). The simulation then keeps
     /// a list of each pair once (`Neighbours::set_after_only`).
     pub fn reads_each_pair_once(&self) -> bool {
         let scheme = self.scheme;
         let continuity = continuity_terms!(scheme, |terms| mutual::<f64, _>(&terms));
         let momentum = momentum_terms!(scheme, |terms| mutual::<Vector, _>(&terms));
+        let filter = self.scheme.filter.is_none()
+            || filter_terms!(scheme, |terms| mutual::<Filtered, _>(&terms));
         self.each_pair_once
             && continuity
             && momentum
-            && self.scheme.filter.is_none()
+            && filter
             && !self.boundary.reads_neighbour_rows()
     }
 
@@ -432,7 +435,13 @@ fn continuity<P: Path, K: Kernel, T: PairTerm<f64>>(
             #[inline(always)]
             |r2| k.grad_factor_lanes::<P, LANES>(r2),
             #[inline(always)]
-            |own, g| (V4::splat(own.u) - g.b.gather(f.vel), g.r_ab * g.g),
+            |own, g| {
+                (
+                    V4::splat(own.u) - g.b.gather(f.vel),
+                    g.r_ab * g.g,
+                    F4::splat(0.0),
+                )
+            },
         );
         drho.par_iter_mut()
             .zip(sums.par_iter())
@@ -536,9 +545,51 @@ fn filter<P: Path, K: Kernel, T: PairTerm<Filtered>>(
     nb: &Neighbours,
     ubar: &mut [Vector],
     corr: &mut [Vector],
-) {
+) where
+    T::Sum: Scattered,
+{
     let f = pl.fields(ps);
     let eta2 = crate::physics::eta2(pl.h);
+    if T::MUTUAL && pl.each_pair_once {
+        let n = ubar.len();
+        let (mut q, mut sums) = (vec![Filtered::default(); n], vec![T::Sum::default(); n]);
+        sum_each_pair_once::<P, _, _>(
+            &terms,
+            &f,
+            nb,
+            eta2,
+            &mut q,
+            &mut sums,
+            #[inline(always)]
+            |a| own(&f, 0.0, a),
+            #[inline(always)]
+            |r2| k.w_lanes::<P, LANES>(r2),
+            #[inline(always)]
+            |_, g| (V4::default(), V4::default(), g.g),
+        );
+        // The self pair (W_aa > 0), which the pairs once leave out: the
+        // filter's summand at b = a (XSPH's is zero).
+        let w0 = k.w_lanes::<P, LANES>(&[0.0; LANES])[0];
+        ubar.par_iter_mut()
+            .zip(corr.par_iter_mut())
+            .zip(q.par_iter().zip(sums.par_iter()))
+            .enumerate()
+            .with_min_len(CHUNK)
+            .for_each(|(a, ((ubar_a, corr_a), (q, s)))| {
+                let (su, sw) = crate::physics::lans::filter(
+                    F4::splat(f.volume[a]),
+                    &V4::splat(f.vel[a]),
+                    F4::splat(w0),
+                );
+                let mut q = *q;
+                q.sum += Vector::new(su.x.0[0], su.y.0[0]);
+                q.weight += sw.0[0];
+                terms.finish(&f, &own(&f, 0.0, a), &mut q, *s);
+                *ubar_a = q.ubar;
+                *corr_a = q.correction;
+            });
+        return;
+    }
     ubar.par_iter_mut()
         .zip(corr.par_iter_mut())
         .enumerate()
@@ -619,7 +670,7 @@ fn momentum<P: Path, K: Kernel, T: PairTerm<Vector>>(
                 // for a pair of which neither particle is fluid.
                 let keep = 1.0 - (1.0 - own.fluid) * (1.0 - g.b.fluid(f.kind));
                 let u_ab = V4::splat(f.vel_seen[own.a]) - g.b.gather(f.vel_seen);
-                (u_ab, g.r_ab * (keep * g.g))
+                (u_ab, g.r_ab * (keep * g.g), F4::splat(0.0))
             },
         );
         acc.par_iter_mut()

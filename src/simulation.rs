@@ -190,7 +190,7 @@ impl Simulation {
         sim
     }
 
-    /// Has the continuity and momentum passes take each pair once (the
+    /// Has the continuity, momentum and filter passes take each pair once (the
     /// default) or gather over every particle's full list
     /// (`Pipeline::each_pair_once`), and holds the neighbour list the
     /// passes then read (`Neighbours::set_after_only`), rebuilt on the

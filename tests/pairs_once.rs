@@ -3,7 +3,8 @@
 //! particle's full list: the same density rates and accelerations to
 //! round-off, for every term that takes pairs once (eq. 6, Fourtakas and
 //! Molteni diffusion, eq. 7's pressure and Morris viscosity, Monaghan's
-//! artificial viscosity, the LANS term of eq. 17 in both forms), with
+//! artificial viscosity, the LANS filter of eq. 15 and term of eq. 17 in
+//! both forms, XSPH), with
 //! walls, bodies and each boundary model; and
 //! the same bits on one thread and on two.
 
@@ -23,14 +24,19 @@ fn advanced(name: &str, set: &[(&str, &str)], steps: usize) -> Simulation {
     sim
 }
 
-/// The density rates and accelerations of one continuity and one
-/// momentum pass on `sim`'s state, each pair once or not.
-fn rates(sim: &mut Simulation, each_pair_once: bool) -> (Vec<f64>, Vec<Vector>) {
+/// The density rates, the filtered velocities (with the drift
+/// corrections, where the model has a filter pass) and the accelerations
+/// of one continuity, one filter and one momentum pass on `sim`'s state,
+/// each pair once or not.
+fn rates(sim: &mut Simulation, each_pair_once: bool) -> (Vec<f64>, Vec<Vector>, Vec<Vector>) {
     sim.set_each_pair_once(each_pair_once);
     let (ps, nb) = (&mut sim.particles, &sim.neighbours);
     sim.pipeline.continuity(ps, nb);
+    sim.pipeline.filter(ps, nb);
     sim.pipeline.momentum(ps, nb);
-    (ps.drho.clone(), ps.acc.clone())
+    let mut filtered = sim.pipeline.ubar.clone();
+    filtered.extend_from_slice(sim.pipeline.drift_correction().unwrap_or(&[]));
+    (ps.drho.clone(), filtered, ps.acc.clone())
 }
 
 /// The largest difference between `x` and `y`, over the largest |x|.
@@ -48,7 +54,7 @@ type Case<'a> = (&'a str, &'a [(&'a str, &'a str)], usize);
 
 #[test]
 fn each_pair_once_gives_the_full_gathers_sums_to_round_off() {
-    let cases: [Case; 7] = [
+    let cases: [Case; 8] = [
         // A body in the water, DBC, the seed's terms.
         ("water_entry_half_buoyant.rhai", &[("dx", "0.02")], 400),
         // With Fourtakas diffusion and artificial viscosity.
@@ -98,6 +104,19 @@ fn each_pair_once_gives_the_full_gathers_sums_to_round_off() {
             ],
             400,
         ),
+        // The filter Shepard-normalised, particles moving with ubar, and
+        // XSPH in the same pass.
+        (
+            "water_entry_half_buoyant.rhai",
+            &[
+                ("dx", "0.02"),
+                ("model", "lans"),
+                ("shepard", "true"),
+                ("advect", "ubar"),
+                ("xsph", "0.5"),
+            ],
+            400,
+        ),
         // Adami no-slip walls in a dam break.
         (
             "dam_break.rhai",
@@ -107,9 +126,19 @@ fn each_pair_once_gives_the_full_gathers_sums_to_round_off() {
     ];
     for (name, set, steps) in cases {
         let mut sim = advanced(name, set, steps);
-        let (drho_full, acc_full) = rates(&mut sim, false);
-        let (drho_once, acc_once) = rates(&mut sim, true);
+        let (drho_full, ubar_full, acc_full) = rates(&mut sim, false);
+        let (drho_once, ubar_once, acc_once) = rates(&mut sim, true);
         let d = relative_difference(&drho_full, &drho_once);
+        let flat = |v: &[Vector]| -> Vec<f64> { v.iter().flat_map(|u| [u.x, u.y]).collect() };
+        assert_eq!(ubar_full.len(), ubar_once.len());
+        if !ubar_full.is_empty() {
+            let u = relative_difference(&flat(&ubar_full), &flat(&ubar_once));
+            eprintln!("{name} {set:?}: ubar and drift correction {u:.1e} of the largest");
+            assert!(
+                u < 1e-10,
+                "{name} {set:?}: the filter pass differs by {u:e}"
+            );
+        }
         let ax: Vec<f64> = acc_full.iter().flat_map(|a| [a.x, a.y]).collect();
         let ay: Vec<f64> = acc_once.iter().flat_map(|a| [a.x, a.y]).collect();
         let a = relative_difference(&ax, &ay);

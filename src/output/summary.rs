@@ -121,7 +121,7 @@ pub struct Provenance {
     /// (`--isa`, `crate::lanes`).
     #[serde(default)]
     pub passes_path: String,
-    /// How the continuity and momentum passes summed pairs: "once" or
+    /// How the continuity, momentum and filter passes summed pairs: "once" or
     /// "gather" (`--pairs`, `crate::pipeline`); absent before 17 December
     /// 2026, when every pass was a gather.
     #[serde(default)]

@@ -14,7 +14,7 @@
 
 use super::{Fields, Own, Pair, PairTerm, Shares};
 use crate::dim::Vector;
-use crate::lanes::{Summed, F4, V4};
+use crate::lanes::{Scattered, Summed, F4, V4};
 use crate::model::{Advect, Lans, LansForm};
 
 /// The filter summand of eq. 15, for each pair of a group: V_b u_b W_ab,
@@ -75,6 +75,21 @@ impl Summed for Filtered {
     }
 }
 
+impl Scattered for Filtered {
+    /// Adds lane j of the sums of eq. 15 (ubar and the correction are
+    /// set after the neighbour sum).
+    #[inline(always)]
+    fn add_lane(&mut self, l: &FilteredLanes, j: usize) {
+        self.sum.add_lane(&l.sum, j);
+        self.weight.add_lane(&l.weight, j);
+    }
+    #[inline(always)]
+    fn add(&mut self, o: Filtered) {
+        self.sum += o.sum;
+        self.weight += o.weight;
+    }
+}
+
 /// The velocity filter of eq. 15, the first term of the filter pass
 /// (which LANS and XSPH both run). The self pair is included (W_aa > 0).
 #[derive(Clone, Copy, Debug)]
@@ -100,6 +115,7 @@ impl Filter {
 impl PairTerm<Filtered> for Filter {
     type Sum = ();
     const READS_VOLUME: bool = true;
+    const MUTUAL: bool = true;
     fn names(&self, out: &mut Vec<&'static str>) {
         if self.lans.is_some() {
             out.push("lans_filter");
@@ -113,6 +129,17 @@ impl PairTerm<Filtered> for Filter {
         let (su, sw) = filter(p.b.gather(f.volume), &p.b.gather(f.vel), p.w);
         q.sum += su;
         q.weight += sw;
+    }
+    /// W_ab = W_ba: a sums V_b u_b W_ab, b sums V_a u_a W_ab. (The self
+    /// pair, which a list of each pair once leaves out, the pass adds.)
+    #[inline(always)]
+    fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<Filtered, ()>) {
+        let (su, sw) = filter(p.b.gather(f.volume), &p.b.gather(f.vel), p.w);
+        sh.q.sum += su;
+        sh.q.weight += sw;
+        let (su, sw) = filter(F4::splat(f.volume[a.a]), &V4::splat(a.u), p.w);
+        sh.qb.sum += su;
+        sh.qb.weight += sw;
     }
     #[inline(always)]
     fn finish(&self, _f: &Fields, a: &Own, q: &mut Filtered, _s: ()) {

@@ -7,7 +7,7 @@
 //! a term of the filter pass that adds to the drift correction.
 
 use super::lans::FilteredLanes;
-use super::{Fields, Own, Pair, PairTerm};
+use super::{Fields, Own, Pair, PairTerm, Shares};
 use crate::dim::Vector;
 use crate::lanes::{F4, V4};
 
@@ -26,6 +26,7 @@ pub struct Xsph {
 
 impl PairTerm<super::lans::Filtered> for Xsph {
     type Sum = Vector;
+    const MUTUAL: bool = true;
     fn names(&self, out: &mut Vec<&'static str>) {
         out.push("xsph");
     }
@@ -34,6 +35,24 @@ impl PairTerm<super::lans::Filtered> for Xsph {
         let b = p.b;
         let u_ba = b.gather(f.vel) - V4::splat(a.u);
         *s += xsph(b.gather(f.mass), a.rho, b.gather(f.rho), &u_ba, p.w);
+    }
+    /// a sums m_b / rho_bar_ab (u_b - u_a) W_ab, b sums m_a / rho_bar_ab
+    /// (u_a - u_b) W_ab (rho_bar_ab = rho_bar_ba; the self pair adds zero).
+    #[inline(always)]
+    fn mutual(
+        &self,
+        f: &Fields,
+        a: &Own,
+        p: &Pair,
+        sh: &mut Shares<super::lans::Filtered, Vector>,
+    ) {
+        let b = p.b;
+        let (u_b, rho_b) = (b.gather(f.vel), b.gather(f.rho));
+        let u_ba = u_b - V4::splat(a.u);
+        *sh.s += xsph(b.gather(f.mass), a.rho, rho_b, &u_ba, p.w);
+        let u_ab = V4::splat(a.u) - u_b;
+        let w = p.w;
+        *sh.sb += u_ab * (2.0 * F4::splat(f.mass[a.a]) * w / (rho_b + a.rho));
     }
     #[inline(always)]
     fn finish(&self, _f: &Fields, _a: &Own, q: &mut super::lans::Filtered, s: Vector) {

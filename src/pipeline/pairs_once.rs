@@ -1,5 +1,5 @@
 //! Each pair of the neighbour list once (docs/method.md eq. 1.6): the
-//! loops by which the continuity and momentum passes sum a pair's share
+//! loops by which the continuity, momentum and filter passes sum a pair's share
 //! for both of its particles, in grid-row windows that make the result
 //! independent of the thread count, and the command line's choice
 //! between them and the gather (`--pairs`).
@@ -10,7 +10,7 @@ use crate::physics::{Fields, Own, Pair, PairTerm, Shares};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// How new pipelines sum the continuity and momentum passes' pairs (the
+/// How new pipelines sum the continuity, momentum and filter passes' pairs (the
 /// command line's `--pairs`): false = each pair once (the default), true
 /// = the gather over every particle's full list.
 pub(super) static GATHER: AtomicBool = AtomicBool::new(false);
@@ -47,7 +47,7 @@ pub fn chosen_pair_sums() -> &'static str {
 /// a and for b (`PairTerm::mutual`), added to `q` and `s` (zeroed here)
 /// at a's and at b's slots; `own(a)` gives a's values, `kernel` the
 /// kernel factor of a group from r^2, and `pair(own, group)` the pass's
-/// (u_ab, grad_a W_ab) of a group.
+/// (u_ab, grad_a W_ab, W_ab) of a group.
 ///
 /// The particles are taken grid row by grid row. The cells are as wide as
 /// the list's radius, so a's neighbours b > a lie in a's row or the next
@@ -68,7 +68,7 @@ pub(super) fn sum_each_pair_once<P: Path, Q: Scattered, T: PairTerm<Q>>(
     s: &mut [T::Sum],
     own: impl Fn(usize) -> Own + Sync,
     kernel: impl Fn(&[f64; LANES]) -> [f64; LANES] + Sync,
-    pair: impl Fn(&Own, &Group) -> (V4, V4) + Sync,
+    pair: impl Fn(&Own, &Group) -> (V4, V4, F4) + Sync,
 ) where
     T::Sum: Scattered,
 {
@@ -134,7 +134,7 @@ fn pairs_once_of<Q: Scattered, T: PairTerm<Q>>(
     q: &mut [Q],
     s: &mut [T::Sum],
     kernel: &impl Fn(&[f64; LANES]) -> [f64; LANES],
-    pair: &impl Fn(&Own, &Group) -> (V4, V4),
+    pair: &impl Fn(&Own, &Group) -> (V4, V4, F4),
 ) where
     T::Sum: Scattered,
 {
@@ -155,14 +155,14 @@ fn pairs_once_of<Q: Scattered, T: PairTerm<Q>>(
         T::READS_INV_R2.then_some(eta2),
         #[inline(always)]
         |g| {
-            let (u_ab, grad) = (*pair)(own, g);
+            let (u_ab, grad, w) = (*pair)(own, g);
             let p = Pair {
                 b: g.b,
                 r_ab: g.r_ab,
                 r2: g.r2,
                 u_ab,
                 grad,
-                w: F4::splat(0.0),
+                w,
                 inv_r2_eta2: g.inv_r2_eta2,
             };
             let (mut qb, mut sb) = (Q::Lanes::default(), <T::Sum as Summed>::Lanes::default());
