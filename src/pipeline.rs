@@ -183,8 +183,7 @@ impl Pipeline {
 
     /// Whether every pass that walks the neighbour list takes each pair
     /// once (`sum_each_pair_once`): continuity, momentum and filter terms
-    /// that all take pairs once, and no boundary pass that sums over a
-    /// particle's neighbours (Adami's). The simulation then keeps
+    /// that all take pairs once. (The boundary pass queries the grid.) The simulation then keeps
     /// a list of each pair once (`Neighbours::set_after_only`).
     pub fn reads_each_pair_once(&self) -> bool {
         let scheme = self.scheme;
@@ -192,11 +191,7 @@ impl Pipeline {
         let momentum = momentum_terms!(scheme, |terms| mutual::<Vector, _>(&terms));
         let filter = self.scheme.filter.is_none()
             || filter_terms!(scheme, |terms| mutual::<Filtered, _>(&terms));
-        self.each_pair_once
-            && continuity
-            && momentum
-            && filter
-            && !self.boundary.reads_neighbour_rows()
+        self.each_pair_once && continuity && momentum && filter
     }
 
     /// Whether the viscous term runs (mu > 0).

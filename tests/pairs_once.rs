@@ -259,8 +259,12 @@ fn the_command_line_chooses_and_reports_how_pairs_are_summed() {
 /// b > a: every pair of the list once (in a dam break, with walls).
 #[test]
 fn the_neighbours_after_a_particle_are_those_of_higher_index() {
-    let sim = advanced("dam_break.rhai", &[("dx", "0.005")], 50);
+    let mut sim = advanced("dam_break.rhai", &[("dx", "0.005")], 50);
+    // The gather's full list, rebuilt on the positions the run's list of
+    // each pair once was built on.
+    sim.set_each_pair_once(false);
     let nb = &sim.neighbours;
+    assert!(!nb.after_only());
     let mut once = 0;
     for a in 0..nb.len() {
         let list = nb.of(a);

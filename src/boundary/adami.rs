@@ -34,21 +34,29 @@ pub fn extrapolate<K: Kernel>(
 ) -> Extrapolated {
     let (mut sum_w, mut sum_p) = (0.0, 0.0);
     let (mut sum_rho_r, mut sum_u) = (Vector::zeros(), Vector::zeros());
-    nb.for_each_with(
-        w,
-        &ps.pos,
-        #[inline(always)]
-        |r2| k.w_sq(r2),
-        #[inline(always)]
-        |f, r_wf, _r2, wgt| {
+    // The particles of the grid's three candidate ranges of w, in index
+    // order: the pairs of w's row of the list (a subset of them, holding
+    // every pair now within the support) and others, all beyond the
+    // support where the list has none. Beyond it the kernel is exactly
+    // zero, so the sums are those over w's row, bit for bit; the test
+    // below only skips the far candidates (its margin leaves the cut to
+    // the kernel). A list of each pair once has no row for w.
+    let (xw, near2) = (ps.pos[w], k.support() * k.support() * (1.0 + 1e-9));
+    for range in nb.grid.candidates(w) {
+        for f in range {
+            let r_wf = xw - ps.pos[f];
+            let r2 = r_wf.norm_squared();
+            if r2 >= near2 {
+                continue;
+            }
             // Only fluid neighbours count (a multiplier, not a branch).
-            let wf = ((ps.kind[f] == Kind::Fluid) as i32 as f64) * wgt;
+            let wf = ((ps.kind[f] == Kind::Fluid) as i32 as f64) * k.w_sq(r2);
             sum_w += wf;
             sum_p += ps.p[f] * wf;
             sum_rho_r += r_wf * (ps.rho[f] * wf);
             sum_u += ps.vel_half[f] * wf;
-        },
-    );
+        }
+    }
     if sum_w <= 0.0 {
         return Extrapolated {
             rho: fluid.rho0,

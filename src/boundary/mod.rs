@@ -187,14 +187,6 @@ impl Boundary {
         self.tank != Model::Dbc || self.bodies.iter().any(|m| *m != Model::Dbc)
     }
 
-    /// Whether the boundary pass walks particles' rows of the neighbour
-    /// list (Adami's sums over a wall particle's neighbours); mDBC's
-    /// ghost nodes query the grid, DBC has no pass.
-    pub fn reads_neighbour_rows(&self) -> bool {
-        let adami = |m: &Model| matches!(m, Model::Adami(_));
-        adami(&self.tank) || self.bodies.iter().any(adami)
-    }
-
     /// The model of particle `i`: the tank's for a wall particle, its
     /// body's for a body particle.
     #[inline]
