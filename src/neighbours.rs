@@ -387,20 +387,21 @@ impl Neighbours {
     pub fn rebuild(&mut self, ps: &mut crate::particles::Particles, radius: f64) -> Vec<u32> {
         let (grid, order) = Grid::build(&ps.pos, radius);
         ps.permute(&order);
-        self.fill(grid, &ps.pos);
+        self.refill(grid, &ps.pos);
         order
     }
 
     /// The list on positions already sorted by `grid`'s order.
     pub fn on_sorted(grid: Grid, pos: &[Vector]) -> Neighbours {
         let mut list = Neighbours::default();
-        list.fill(grid, pos);
+        list.refill(grid, pos);
         list
     }
 
     /// Lists every particle's neighbours within the grid's radius, on
-    /// positions sorted by the grid, into this list's blocks.
-    fn fill(&mut self, grid: Grid, pos: &[Vector]) {
+    /// positions already sorted by the grid, into this list's blocks
+    /// (keeping what it holds: `set_after_only`).
+    pub fn refill(&mut self, grid: Grid, pos: &[Vector]) {
         use rayon::prelude::*;
         let after_only = self.after_only;
         let radius = grid.radius();
@@ -476,7 +477,8 @@ impl Neighbours {
 
     /// Has the list hold, from its next build on, only the neighbours b > a
     /// of each particle a (each pair once), or every neighbour (the
-    /// default). A change empties the list, which must then be rebuilt.
+    /// default). A change empties the list (its grid too), which must
+    /// then be rebuilt.
     pub fn set_after_only(&mut self, yes: bool) {
         if yes != self.after_only {
             *self = Neighbours {
@@ -489,12 +491,6 @@ impl Neighbours {
     /// Whether the list holds only the b > a of each a (`set_after_only`).
     pub fn after_only(&self) -> bool {
         self.after_only
-    }
-
-    /// The list on positions already sorted by `grid`'s order, into this
-    /// list (keeping what it holds: `set_after_only`).
-    pub fn refill(&mut self, grid: Grid, pos: &[Vector]) {
-        self.fill(grid, pos);
     }
 
     /// Bytes held by the list and its grid.
@@ -551,7 +547,7 @@ impl Neighbours {
     /// them. A caller that keeps one partial sum per lane and adds them
     /// in lane order (`lanes::Summed`) gets a sum whose lanes are
     /// independent, so that they are computed in one vector register; it
-    /// differs from `for_each_with`'s sequential sum by round-off only,
+    /// differs from `for_each`'s sequential sum by round-off only,
     /// and does not depend on the thread count.
     ///
     /// With `eta2` given, the group also holds 1 / (r2 + eta2) (zero
@@ -622,45 +618,6 @@ impl Neighbours {
             let mut c = [a as u32; LANES];
             c[..rest.len()].copy_from_slice(rest);
             group(xa, pos, self.n, &c, rest.len(), g, eta2, f);
-        }
-    }
-
-    /// As `for_each`, with `g(r2)` (a kernel value or gradient factor)
-    /// computed for four neighbours at a time before `f(b, r_ab, r2, g)`
-    /// sees them, so that the kernel's arithmetic runs on independent
-    /// values (in vector registers where the compiler can). `f` sees the
-    /// neighbours in the list's order, as with `for_each`: the result is
-    /// the same to the last bit.
-    #[inline(always)]
-    pub fn for_each_with(
-        &self,
-        a: usize,
-        pos: &[Vector],
-        g: impl Fn(f64) -> f64,
-        mut f: impl FnMut(usize, Vector, f64, f64),
-    ) {
-        let xa = pos[a];
-        let (chunks, rest) = self.of(a).as_chunks::<LANES>();
-        for c in chunks {
-            let mut r = [Vector::zeros(); LANES];
-            let mut r2 = [0.0; LANES];
-            let mut gv = [0.0; LANES];
-            for j in 0..LANES {
-                r[j] = xa - pos[c[j] as usize];
-                r2[j] = r[j].norm_squared();
-            }
-            for j in 0..LANES {
-                gv[j] = g(r2[j]);
-            }
-            for j in 0..LANES {
-                f(c[j] as usize, r[j], r2[j], gv[j]);
-            }
-        }
-        for &b in rest {
-            let b = b as usize;
-            let r_ab = xa - pos[b];
-            let r2 = r_ab.norm_squared();
-            f(b, r_ab, r2, g(r2));
         }
     }
 }

@@ -317,7 +317,7 @@ impl Pipeline {
             &k,
             &fluid,
             ps,
-            nb,
+            &nb.grid,
             &self.body_motion,
             &mut self.p_rho2,
             &mut vel_seen,
@@ -571,14 +571,11 @@ fn filter<P: Path, K: Kernel, T: PairTerm<Filtered>>(
             .enumerate()
             .with_min_len(CHUNK)
             .for_each(|(a, ((ubar_a, corr_a), (q, s)))| {
-                let (su, sw) = crate::physics::lans::filter(
-                    F4::splat(f.volume[a]),
-                    &V4::splat(f.vel[a]),
-                    F4::splat(w0),
-                );
+                // lans::filter's arithmetic, V_a W_aa and u_a V_a W_aa.
+                let vw = f.volume[a] * w0;
                 let mut q = *q;
-                q.sum += Vector::new(su.x.0[0], su.y.0[0]);
-                q.weight += sw.0[0];
+                q.sum += f.vel[a] * vw;
+                q.weight += vw;
                 terms.finish(&f, &own(&f, 0.0, a), &mut q, *s);
                 *ubar_a = q.ubar;
                 *corr_a = q.correction;

@@ -198,12 +198,14 @@ impl Simulation {
     pub fn set_each_pair_once(&mut self, yes: bool) {
         self.pipeline.each_pair_once = yes;
         let after_only = self.pipeline.reads_each_pair_once();
-        if after_only != self.neighbours.after_only() && !self.built_on.is_empty() {
-            let grid = self.neighbours.grid.clone();
-            self.neighbours.set_after_only(after_only);
+        if after_only == self.neighbours.after_only() {
+            return;
+        }
+        let grid = self.neighbours.grid.clone();
+        let built = !self.neighbours.is_empty();
+        self.neighbours.set_after_only(after_only);
+        if built {
             self.neighbours.refill(grid, &self.built_on);
-        } else {
-            self.neighbours.set_after_only(after_only);
         }
     }
 

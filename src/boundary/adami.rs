@@ -16,7 +16,7 @@
 use super::{Extrapolated, FluidConstants, Slip};
 use crate::dim::Vector;
 use crate::kernel::Kernel;
-use crate::neighbours::Neighbours;
+use crate::neighbours::Grid;
 use crate::particles::{Kind, Particles};
 
 /// Eqs. 8.2-8.3 for boundary particle `w`, which moves at `u_w` with
@@ -26,7 +26,7 @@ pub fn extrapolate<K: Kernel>(
     k: &K,
     fluid: &FluidConstants,
     ps: &Particles,
-    nb: &Neighbours,
+    grid: &Grid,
     w: usize,
     a_w: &Vector,
     u_w: &Vector,
@@ -42,7 +42,7 @@ pub fn extrapolate<K: Kernel>(
     // below only skips the far candidates (its margin leaves the cut to
     // the kernel). A list of each pair once has no row for w.
     let (xw, near2) = (ps.pos[w], k.support() * k.support() * (1.0 + 1e-9));
-    for range in nb.grid.candidates(w) {
+    for range in grid.candidates(w) {
         for f in range {
             let r_wf = xw - ps.pos[f];
             let r2 = r_wf.norm_squared();

@@ -19,7 +19,7 @@
 use super::{Extrapolated, FluidConstants};
 use crate::dim::Vector;
 use crate::kernel::Kernel;
-use crate::neighbours::Neighbours;
+use crate::neighbours::Grid;
 use crate::particles::{Kind, Particles};
 use nalgebra::{Matrix3, Vector3};
 
@@ -31,14 +31,14 @@ pub fn extrapolate<K: Kernel>(
     k: &K,
     fluid: &FluidConstants,
     ps: &Particles,
-    nb: &Neighbours,
+    grid: &Grid,
     b: usize,
     ghost: &Vector,
 ) -> Extrapolated {
     let support2 = k.support() * k.support();
     let mut m = Matrix3::<f64>::zeros();
     let mut rhs = Vector3::<f64>::zeros();
-    for range in nb.grid.candidates_of_point(ghost) {
+    for range in grid.candidates_of_point(ghost) {
         for f in range {
             let r_gf = ghost - ps.pos[f];
             let r2 = r_gf.norm_squared();

@@ -37,7 +37,7 @@ pub use layout::{tank_walls, LAYERS};
 
 use crate::dim::Vector;
 use crate::kernel::Kernel;
-use crate::neighbours::Neighbours;
+use crate::neighbours::Grid;
 use crate::particles::{Kind, Particles};
 use crate::physics::eos::Eos;
 use rayon::prelude::*;
@@ -216,14 +216,15 @@ impl Boundary {
     /// pressures of the fluid, and velocities `ps.vel_half`). Writes
     /// `ps.rho`, `ps.p`, `p_rho2` and `vel_seen` of those particles and
     /// `vel_seen` = `ps.vel_half` of every other particle. `bodies` is the
-    /// rigid motion of each body; `out` is scratch.
+    /// rigid motion of each body; `grid` that of the last neighbour build
+    /// (both models query it, not the list); `out` is scratch.
     #[allow(clippy::too_many_arguments)]
     pub fn extrapolate<K: Kernel>(
         &self,
         k: &K,
         fluid: &FluidConstants,
         ps: &mut Particles,
-        nb: &Neighbours,
+        grid: &Grid,
         bodies: &[RigidMotion],
         p_rho2: &mut [f64],
         vel_seen: &mut Vec<Vector>,
@@ -247,7 +248,7 @@ impl Boundary {
                                 }
                                 _ => (Vector::zeros(), Vector::zeros()),
                             };
-                            Some(adami::extrapolate(k, fluid, ps, nb, i, &a_w, &u_w, slip))
+                            Some(adami::extrapolate(k, fluid, ps, grid, i, &a_w, &u_w, slip))
                         }
                         (kind, Model::Mdbc) => {
                             let ghost = match kind {
@@ -257,7 +258,7 @@ impl Boundary {
                                 }
                                 _ => ps.ghost[i],
                             };
-                            Some(mdbc::extrapolate(k, fluid, ps, nb, i, &ghost))
+                            Some(mdbc::extrapolate(k, fluid, ps, grid, i, &ghost))
                         }
                     };
                 });

@@ -101,6 +101,7 @@ fn list_kind(after_only: bool) -> String {
 /// The summary of a run of `scene` that has not taken a step: what the
 /// scene says, every count and time zero.
 pub fn blank(scene: &Scene) -> Summary {
+    let pipeline = crate::pipeline::Pipeline::new(scene);
     Summary {
         scene: scene.name.clone(),
         scene_file: scene.file.display().to_string(),
@@ -113,11 +114,7 @@ pub fn blank(scene: &Scene) -> Summary {
         particle_steps_per_second: 0.0,
         model: scene.model.label(),
         boundary: crate::boundary::Boundary::new(scene).label(),
-        terms: crate::pipeline::Pipeline::new(scene)
-            .terms()
-            .iter()
-            .map(|s| s.to_string())
-            .collect(),
+        terms: pipeline.terms().iter().map(|s| s.to_string()).collect(),
         params: scene.params.to_json(),
         errors: Vec::new(),
         bodies: Vec::new(),
@@ -136,7 +133,7 @@ pub fn blank(scene: &Scene) -> Summary {
         wall_corrections: 0,
         neighbours_per_particle: 0.0,
         neighbour_list_bytes: 0,
-        neighbour_list: list_kind(crate::pipeline::Pipeline::new(scene).reads_each_pair_once()),
+        neighbour_list: list_kind(pipeline.reads_each_pair_once()),
         checkpoints_written: 0,
         resumed_from: None,
         outputs: Vec::new(),

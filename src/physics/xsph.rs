@@ -51,8 +51,7 @@ impl PairTerm<super::lans::Filtered> for Xsph {
         let u_ba = u_b - V4::splat(a.u);
         *sh.s += xsph(b.gather(f.mass), a.rho, rho_b, &u_ba, p.w);
         let u_ab = V4::splat(a.u) - u_b;
-        let w = p.w;
-        *sh.sb += u_ab * (2.0 * F4::splat(f.mass[a.a]) * w / (rho_b + a.rho));
+        *sh.sb += u_ab * (2.0 * F4::splat(f.mass[a.a]) * p.w / (rho_b + a.rho));
     }
     #[inline(always)]
     fn finish(&self, _f: &Fields, _a: &Own, q: &mut super::lans::Filtered, s: Vector) {
