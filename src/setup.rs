@@ -26,6 +26,17 @@ pub fn bodies(scene: &Scene) -> Vec<Body> {
     scene.bodies.iter().map(Body::new).collect()
 }
 
+/// How much closer than dx/2 to a body's surface a lattice site must be
+/// to give way to the body, as a fraction of dx: a site at exactly dx/2
+/// (a rectangle's face on the lattice's half-spacing, the usual case) is
+/// the first layer of fluid and is kept. Without it, round-off in the
+/// sites' coordinates decided: the box of
+/// `scenarios/stability/floating_box.rhai` lost the row beneath it and
+/// the column on its left but not on its right, and started with a
+/// sideways force of a tenth of its weight.
+pub const SURFACE_TIE: f64 = 1e-9;
+
+/// Whether `x` lies within `margin` of a body's surface or inside it.
 fn inside_body(bodies: &[Body], x: &Vector, margin: f64) -> bool {
     bodies.iter().any(|b| {
         let d = x - b.centre;
@@ -67,7 +78,7 @@ pub fn particles(scene: &Scene) -> Particles {
                     None => site,
                 };
                 let in_rings = rings.iter().any(|z| (x - z.centre).norm() < z.outer);
-                if !in_rings && !inside_body(&bodies, &x, 0.5 * dx) {
+                if !in_rings && !inside_body(&bodies, &x, (0.5 - SURFACE_TIE) * dx) {
                     ps.push(Kind::Fluid, x, rho, rho * sx * sy);
                 }
             }

@@ -169,6 +169,71 @@ fn a_light_body_floats_at_its_archimedes_draft() {
     );
 }
 
+/// The fluid lattice meets a box whose faces lie on its half-spacing at
+/// dx/2 on every side (`setup::SURFACE_TIE`): the floating box of the
+/// stability suite, centred between two columns with its bottom face on
+/// a half-spacing, gets the row of fluid beneath it and a column beside
+/// each side face, mirror images of each other, so that at rest it feels
+/// no sideways force but round-off. (Round-off in the sites' coordinates
+/// once decided: the box lost the row beneath it and the column on its
+/// left, and started with a sideways push of a tenth of its weight.)
+#[test]
+fn the_lattice_meets_a_box_at_half_a_spacing_on_every_side() {
+    let dir = tempfile::tempdir().unwrap();
+    let dx = 0.01;
+    let source = r#"
+        spacing(0.01);
+        viscosity(1.0e-3);
+        gravity(0.0, -9.81);
+        sound_speed(25.0);
+        boundary("dbc");
+        tank(0.6, 0.4);
+        fluid_block(0.0, 0.0, 0.6, 0.25);
+        body(#{ shape: "rectangle", width: 0.2, height: 0.1, x: 0.3, y: 0.25, density: 500.0 });
+        run_until(0.001);
+        output_every(0.001);
+    "#;
+    let scene = scene_from(source, dir.path());
+    let ps = splashdown::setup::particles(&scene);
+    let fluid: Vec<[f64; 2]> = (0..ps.len())
+        .filter(|&i| ps.kind[i] == splashdown::particles::Kind::Fluid)
+        .map(|i| [ps.pos[i].x, ps.pos[i].y])
+        .collect();
+    // The nearest fluid centre to each face the water touches.
+    let beside = |p: &[f64; 2]| p[1] > 0.2 && p[1] < 0.25;
+    let below = |p: &[f64; 2]| p[0] > 0.2 && p[0] < 0.4 && p[1] < 0.2;
+    let gap =
+        |d: &dyn Fn(&[f64; 2]) -> Option<f64>| fluid.iter().filter_map(d).fold(f64::MAX, f64::min);
+    let left = gap(&|p| (beside(p) && p[0] < 0.2).then(|| 0.2 - p[0]));
+    let right = gap(&|p| (beside(p) && p[0] > 0.4).then(|| p[0] - 0.4));
+    let bottom = gap(&|p| below(p).then(|| 0.2 - p[1]));
+    for (face, g) in [("left", left), ("right", right), ("bottom", bottom)] {
+        assert!(
+            (g - 0.5 * dx).abs() < 1e-9,
+            "fluid {g} m from the box's {face} face, expected dx/2"
+        );
+    }
+    // Mirror images through x = 0.3, to round-off.
+    let key = |x: f64, y: f64| ((x * 1e8).round() as i64, (y * 1e8).round() as i64);
+    let mut sites: Vec<_> = fluid.iter().map(|p| key(p[0], p[1])).collect();
+    let mut mirrored: Vec<_> = fluid.iter().map(|p| key(0.6 - p[0], p[1])).collect();
+    sites.sort_unstable();
+    mirrored.sort_unstable();
+    assert_eq!(
+        sites, mirrored,
+        "the fluid is not mirror-symmetric about the box"
+    );
+    // At rest, the sideways force is round-off of the 98 N/m weight.
+    let out = common::run_in(&scene, dir.path());
+    assert!(out.healthy, "{:?}", out.summary.reason);
+    let data = series::read(&dir.path().join("series.csv")).unwrap();
+    let fx = column(&data, "body_fx")[0];
+    assert!(
+        fx.abs() < 1e-6,
+        "sideways force {fx} N/m on the box at rest"
+    );
+}
+
 /// The slamming outputs of a fixed, submerged square (Adami boundary, so
 /// the surface pressure is the wall pressure extrapolated from the fluid):
 /// `body1_pressure_t<time>.csv` holds the 36 particles of the outermost

@@ -100,7 +100,8 @@ fn still_water_is_hydrostatic_next_to_the_walls_with_every_model() {
 /// A box of half the water's density (0.2 m x 0.1 m) released at its
 /// Archimedes draft (half its height) stays there: the mean of its centre
 /// over the last half second of 1 s within a quarter of dx of the draft
-/// position, with Adami and mDBC (DBC's offset is printed).
+/// position, with every model (DBC's too, since the lattice keeps its row
+/// beneath the box: `setup::SURFACE_TIE`; it rode 0.47 dx high without).
 #[test]
 fn a_box_released_at_its_draft_stays_there() {
     let dx = 0.01;
@@ -131,9 +132,7 @@ fn a_box_released_at_its_draft_stays_there() {
             "{model}: box centre {y:.5} m, draft position 0.3 m ({:+.2} dx)",
             (y - 0.3) / dx
         );
-        if model != "dbc" {
-            assert!((y - 0.3).abs() < 0.25 * dx, "{model}: box centre at {y} m");
-        }
+        assert!((y - 0.3).abs() < 0.25 * dx, "{model}: box centre at {y} m");
     }
 }
 
