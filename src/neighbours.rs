@@ -182,6 +182,14 @@ impl Indices {
         self.b[j] as usize
     }
 
+    /// 1 in the lanes whose neighbour is a fluid particle, 0 in the
+    /// others (a multiplier, not a branch).
+    #[inline(always)]
+    pub fn fluid(&self, kind: &[crate::particles::Kind]) -> F4 {
+        let kind = self.gather(kind);
+        F4::from_fn(|j| (kind[j] == crate::particles::Kind::Fluid) as i32 as f64)
+    }
+
     /// v[b] of each lane's neighbour b, in lanes. `v` must hold a value
     /// for every particle of the list (it panics otherwise).
     #[inline(always)]

@@ -123,10 +123,6 @@ pub struct Pipeline {
     /// set the walls' densities), so that the pair loops do not divide
     /// (scratch).
     volume: Vec<f64>,
-    /// 1 / rho of every particle, refreshed with `volume`.
-    inv_rho: Vec<f64>,
-    /// 1 for a fluid particle, 0 otherwise, refreshed before each pass.
-    fluid: Vec<f64>,
     /// The filtered velocity ubar (eq. 15) per particle, written by the
     /// filter pass (empty when it does not run; scratch, read by the
     /// momentum pass that follows).
@@ -169,8 +165,6 @@ impl Pipeline {
             bodies: !scene.bodies.is_empty(),
             p_rho2: Vec::new(),
             volume: Vec::new(),
-            inv_rho: Vec::new(),
-            fluid: Vec::new(),
             ubar: Vec::new(),
             state: TermState::default(),
             body_motion: Vec::new(),
@@ -238,7 +232,6 @@ impl Pipeline {
     /// it): d rho/dt of every particle, with the velocities `ps.vel_half`.
     /// `nb` must hold the particles' neighbours.
     pub fn continuity(&mut self, ps: &mut Particles, nb: &Neighbours) {
-        self.refresh_fluid(ps);
         let scheme = self.scheme;
         continuity_terms!(scheme, |terms| {
             if reads_volume(&terms) {
@@ -255,7 +248,6 @@ impl Pipeline {
             return;
         }
         self.refresh_volume(ps);
-        self.refresh_fluid(ps);
         let mut ubar = std::mem::take(&mut self.ubar);
         let mut corr = std::mem::take(&mut self.state.drift_correction);
         ubar.resize(ps.len(), Vector::zeros());
@@ -275,7 +267,6 @@ impl Pipeline {
     /// filter pass must have run on the same state.
     pub fn momentum(&mut self, ps: &mut Particles, nb: &Neighbours) {
         self.eos_pass(ps);
-        self.refresh_fluid(ps);
         if self.boundary.has_pass() {
             self.boundary_pass(ps, nb);
         }
@@ -344,22 +335,6 @@ impl Pipeline {
             .zip(ps.mass.par_iter().zip(ps.rho.par_iter()))
             .with_min_len(CHUNK)
             .for_each(|(v, (m, r))| *v = m / r);
-        self.inv_rho.resize(ps.len(), 0.0);
-        self.inv_rho
-            .par_iter_mut()
-            .zip(ps.rho.par_iter())
-            .with_min_len(CHUNK)
-            .for_each(|(v, r)| *v = 1.0 / r);
-    }
-
-    /// The fluid flags of every particle (`Fields::fluid`).
-    fn refresh_fluid(&mut self, ps: &Particles) {
-        self.fluid.resize(ps.len(), 0.0);
-        self.fluid
-            .par_iter_mut()
-            .zip(ps.kind.par_iter())
-            .with_min_len(CHUNK)
-            .for_each(|(v, k)| *v = (*k == Kind::Fluid) as i32 as f64);
     }
 
     /// Pass 1: the equation of state (docs/method.md eq. 8, or Tait).
@@ -395,8 +370,6 @@ impl Pipeline {
             kind: &ps.kind,
             p_rho2: &self.p_rho2,
             volume: &self.volume,
-            inv_rho: &self.inv_rho,
-            fluid: &self.fluid,
             ubar: &self.ubar,
         }
     }
@@ -687,7 +660,7 @@ fn momentum<P: Path, K: Kernel, T: PairTerm<Vector>>(
                 // A body particle feels only fluid (as in
                 // `acceleration_of`): every term carries grad W, zero
                 // for a pair of which neither particle is fluid.
-                let keep = 1.0 - (1.0 - own.fluid) * (1.0 - g.b.gather(f.fluid));
+                let keep = 1.0 - (1.0 - own.fluid) * (1.0 - g.b.fluid(f.kind));
                 let u_ab = V4::splat(f.vel_seen[own.a]) - g.b.gather(f.vel_seen);
                 (u_ab, g.r_ab * (keep * g.g), F4::splat(0.0))
             },
@@ -752,7 +725,7 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
         |g| {
             // Every term below carries grad W: zero for a body particle's
             // pair with a wall or body particle.
-            let keep = 1.0 - body_a * (1.0 - g.b.gather(f.fluid));
+            let keep = 1.0 - body_a * (1.0 - g.b.fluid(f.kind));
             let p = Pair {
                 b: g.b,
                 r_ab: g.r_ab,

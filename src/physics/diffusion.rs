@@ -73,7 +73,7 @@ impl PairTerm<f64> for DensityDiffusion {
     #[inline(always)]
     fn pair(&self, f: &Fields, a: &Own, p: &Pair, _drho: &mut F4, diff: &mut F4) {
         let b = p.b;
-        *diff += b.gather(f.fluid)
+        *diff += b.fluid(f.kind)
             * density_diffusion(
                 b.gather(f.volume),
                 a.rho,
@@ -101,7 +101,7 @@ impl PairTerm<f64> for DensityDiffusion {
             p.inv_r2_eta2,
             &p.grad,
         );
-        *sh.s += b.gather(f.fluid) * b.gather(f.volume) * one;
+        *sh.s += b.fluid(f.kind) * b.gather(f.volume) * one;
         *sh.sb += -(a.fluid * f.volume[a.a]) * one;
     }
     #[inline(always)]

@@ -56,10 +56,6 @@ pub struct Fields<'a> {
     pub p_rho2: &'a [f64],
     /// V = m / rho, refreshed before a pass whose terms read it.
     pub volume: &'a [f64],
-    /// 1 / rho, refreshed with `volume`.
-    pub inv_rho: &'a [f64],
-    /// 1 for a fluid particle, 0 otherwise (a multiplier, not a branch).
-    pub fluid: &'a [f64],
     /// The filtered velocity ubar (eq. 15), written by the filter pass.
     pub ubar: &'a [Vector],
 }

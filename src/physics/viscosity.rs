@@ -65,7 +65,7 @@ impl PairTerm<Vector> for Viscosity {
     fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<Vector, ()>) {
         let common = 2.0 * self.mu * p.r_ab.dot(&p.grad) * p.inv_r2_eta2;
         *sh.q += p.u_ab * (common * p.b.gather(f.volume) * a.inv_rho);
-        let inv_rho_b = p.b.gather(f.inv_rho);
+        let inv_rho_b = F4::splat(1.0) / p.b.gather(f.rho);
         *sh.qb += p.u_ab * (-(common * f.volume[a.a]) * inv_rho_b);
     }
 }
