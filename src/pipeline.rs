@@ -417,7 +417,7 @@ fn continuity<P: Path, K: Kernel, T: PairTerm<f64>>(
     let f = pl.fields(ps);
     let eta2 = crate::physics::eta2(pl.h);
     if T::MUTUAL && pl.each_pair_once {
-        let mut sums = vec![T::Sum::default(); drho.len()];
+        let mut sums = Vec::new();
         sum_each_pair_once::<P, _, _>(
             &terms,
             &f,
@@ -546,8 +546,7 @@ fn filter<P: Path, K: Kernel, T: PairTerm<Filtered>>(
     let f = pl.fields(ps);
     let eta2 = crate::physics::eta2(pl.h);
     if T::MUTUAL && pl.each_pair_once {
-        let n = ubar.len();
-        let (mut q, mut sums) = (vec![Filtered::default(); n], vec![T::Sum::default(); n]);
+        let (mut q, mut sums) = (Vec::new(), Vec::new());
         sum_each_pair_once::<P, _, _>(
             &terms,
             &f,
@@ -643,7 +642,7 @@ fn momentum<P: Path, K: Kernel, T: PairTerm<Vector>>(
     let f = pl.fields(ps);
     let eta2 = crate::physics::eta2(pl.h);
     if T::MUTUAL && pl.each_pair_once {
-        let mut sums = vec![T::Sum::default(); acc.len()];
+        let mut sums = Vec::new();
         sum_each_pair_once::<P, _, _>(
             &terms,
             &f,

@@ -14,7 +14,7 @@ use crate::lanes::{F4, V4};
 /// XSPH summand for each pair of a group, without its epsilon:
 /// m_b / rho_bar_ab (u_b - u_a) W_ab, rho_bar_ab = (rho_a + rho_b)/2.
 #[inline(always)]
-pub fn xsph(m_b: F4, rho_a: f64, rho_b: F4, u_ba: &V4, w: F4) -> V4 {
+pub fn xsph(m_b: F4, rho_a: F4, rho_b: F4, u_ba: &V4, w: F4) -> V4 {
     u_ba * (2.0 * m_b * w / (rho_a + rho_b))
 }
 
@@ -34,7 +34,13 @@ impl PairTerm<super::lans::Filtered> for Xsph {
     fn pair(&self, f: &Fields, a: &Own, p: &Pair, _q: &mut FilteredLanes, s: &mut V4) {
         let b = p.b;
         let u_ba = b.gather(f.vel) - V4::splat(a.u);
-        *s += xsph(b.gather(f.mass), a.rho, b.gather(f.rho), &u_ba, p.w);
+        *s += xsph(
+            b.gather(f.mass),
+            F4::splat(a.rho),
+            b.gather(f.rho),
+            &u_ba,
+            p.w,
+        );
     }
     /// a sums m_b / rho_bar_ab (u_b - u_a) W_ab, b sums m_a / rho_bar_ab
     /// (u_a - u_b) W_ab (rho_bar_ab = rho_bar_ba; the self pair adds zero).
@@ -49,9 +55,9 @@ impl PairTerm<super::lans::Filtered> for Xsph {
         let b = p.b;
         let (u_b, rho_b) = (b.gather(f.vel), b.gather(f.rho));
         let u_ba = u_b - V4::splat(a.u);
-        *sh.s += xsph(b.gather(f.mass), a.rho, rho_b, &u_ba, p.w);
-        let u_ab = V4::splat(a.u) - u_b;
-        *sh.sb += u_ab * (2.0 * F4::splat(f.mass[a.a]) * p.w / (rho_b + a.rho));
+        let (m_a, rho_a) = (F4::splat(f.mass[a.a]), F4::splat(a.rho));
+        *sh.s += xsph(b.gather(f.mass), rho_a, rho_b, &u_ba, p.w);
+        *sh.sb += xsph(m_a, rho_b, rho_a, &(V4::splat(a.u) - u_b), p.w);
     }
     #[inline(always)]
     fn finish(&self, _f: &Fields, _a: &Own, q: &mut super::lans::Filtered, s: Vector) {

@@ -44,8 +44,9 @@ pub fn chosen_pair_sums() -> &'static str {
 
 /// A pass's sums over each pair of the list once (`Neighbours::after`):
 /// for every particle a, the summands of its pairs (a, b) with b > a, for
-/// a and for b (`PairTerm::mutual`), added to `q` and `s` (zeroed here)
-/// at a's and at b's slots; `own(a)` gives a's values, `kernel` the
+/// a and for b (`PairTerm::mutual`), added to `q` and `s` (set here to
+/// one zero per particle of the list, their storage reused) at a's and
+/// at b's slots; `own(a)` gives a's values, `kernel` the
 /// kernel factor of a group from r^2, and `pair(own, group)` the pass's
 /// (u_ab, grad_a W_ab, W_ab) of a group.
 ///
@@ -64,17 +65,20 @@ pub(super) fn sum_each_pair_once<P: Path, Q: Scattered, T: PairTerm<Q>>(
     f: &Fields,
     nb: &Neighbours,
     eta2: f64,
-    q: &mut [Q],
-    s: &mut [T::Sum],
+    q: &mut Vec<Q>,
+    s: &mut Vec<T::Sum>,
     own: impl Fn(usize) -> Own + Sync,
     kernel: impl Fn(&[f64; LANES]) -> [f64; LANES] + Sync,
     pair: impl Fn(&Own, &Group) -> (V4, V4, F4) + Sync,
 ) where
     T::Sum: Scattered,
 {
-    q.fill(Q::default());
-    s.fill(T::Sum::default());
     let rows = nb.grid.row_starts();
+    let n = rows.last().copied().unwrap_or(0);
+    q.clear();
+    q.resize(n, Q::default());
+    s.clear();
+    s.resize(n, T::Sum::default());
     for parity in 0..2 {
         let windows = row_windows(q, &rows, parity)
             .into_iter()
