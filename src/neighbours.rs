@@ -314,11 +314,171 @@ pub struct Neighbours {
 }
 
 /// The rows of `BLOCK` consecutive particles: the neighbours of the i-th
-/// are `index[start[i]..start[i + 1]]`.
+/// are `entries[start[i]..start[i + 1]]`.
 #[derive(Clone, Debug, Default)]
 struct Block {
     start: Vec<u32>,
-    index: Vec<u32>,
+    entries: Entries,
+}
+
+/// A block's entries: each neighbour b of a particle a as its offset
+/// b - a in two bytes (`Near`: a block whose candidates all lie within
+/// 32767 places of their particle, which is every block unless two grid
+/// rows hold more particles than that), or as b itself in four (`Far`).
+#[derive(Clone, Debug)]
+enum Entries {
+    Near(Vec<i16>),
+    Far(Vec<u32>),
+}
+
+impl Default for Entries {
+    fn default() -> Self {
+        Entries::Near(Vec::new())
+    }
+}
+
+/// How a row holds the neighbour b of particle a (`Entries`).
+trait Entry: Copy {
+    /// The largest |b - a| an entry holds.
+    const REACH: usize;
+    fn new(a: usize, b: usize) -> Self;
+    fn b(self, a: usize) -> usize;
+}
+
+impl Entry for i16 {
+    const REACH: usize = i16::MAX as usize;
+    #[inline(always)]
+    fn new(a: usize, b: usize) -> Self {
+        (b as isize - a as isize) as i16
+    }
+    #[inline(always)]
+    fn b(self, a: usize) -> usize {
+        (a as isize + self as isize) as usize
+    }
+}
+
+impl Entry for u32 {
+    const REACH: usize = u32::MAX as usize;
+    #[inline(always)]
+    fn new(_a: usize, b: usize) -> Self {
+        b as u32
+    }
+    #[inline(always)]
+    fn b(self, _a: usize) -> usize {
+        self as usize
+    }
+}
+
+/// The row of particle a: its neighbours b, in the list's order.
+#[derive(Clone, Copy, Debug)]
+pub struct Row<'l> {
+    a: usize,
+    entries: RowEntries<'l>,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum RowEntries<'l> {
+    Near(&'l [i16]),
+    Far(&'l [u32]),
+}
+
+impl<'l> Row<'l> {
+    /// The number of neighbours in the row.
+    pub fn len(&self) -> usize {
+        match self.entries {
+            RowEntries::Near(e) => e.len(),
+            RowEntries::Far(e) => e.len(),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The i-th neighbour of the row.
+    #[inline(always)]
+    pub fn get(&self, i: usize) -> usize {
+        match self.entries {
+            RowEntries::Near(e) => e[i].b(self.a),
+            RowEntries::Far(e) => e[i].b(self.a),
+        }
+    }
+
+    /// The row's last neighbour, if any.
+    pub fn last(&self) -> Option<usize> {
+        self.len().checked_sub(1).map(|i| self.get(i))
+    }
+
+    /// The neighbours in order.
+    pub fn iter(&self) -> impl Iterator<Item = usize> + 'l {
+        let row = *self;
+        (0..row.len()).map(move |i| row.get(i))
+    }
+
+    /// The neighbours in order, as indices.
+    pub fn to_vec(&self) -> Vec<u32> {
+        self.iter().map(|b| b as u32).collect()
+    }
+
+    /// The part of the row after a: the b > a (rows are in increasing
+    /// index order).
+    fn after_a(self) -> Row<'l> {
+        let a = self.a;
+        let entries = match self.entries {
+            RowEntries::Near(e) => RowEntries::Near(&e[e.partition_point(|&d| d <= 0)..]),
+            RowEntries::Far(e) => RowEntries::Far(&e[e.partition_point(|&b| b as usize <= a)..]),
+        };
+        Row { a, entries }
+    }
+}
+
+/// Lists the rows of the particles `of` (a block) into `start` and
+/// `index`, as `Neighbours::refill` describes; false, the rows left
+/// incomplete, where a candidate lies beyond the entries' reach.
+#[allow(clippy::too_many_arguments)]
+fn fill_rows<E: Entry>(
+    start: &mut Vec<u32>,
+    index: &mut Vec<E>,
+    grid: &Grid,
+    pos: &[Vector],
+    of: Range<usize>,
+    after_only: bool,
+    radius2: f64,
+) -> bool {
+    start.clear();
+    start.reserve_exact(of.len() + 1);
+    index.clear();
+    start.push(0u32);
+    for a in of {
+        // Every candidate of a range lies within reach if its two ends do.
+        let reaches = |r: &Range<usize>| {
+            r.is_empty() || (a.abs_diff(r.start) <= E::REACH && a.abs_diff(r.end - 1) <= E::REACH)
+        };
+        let [below, row, above] = grid.candidates(a);
+        if after_only {
+            // a lies in its own row's range; the row below holds only b < a.
+            let (row, above) = (a + 1..row.end, above);
+            if !(reaches(&row) && reaches(&above)) {
+                return false;
+            }
+            push_within(index, pos, a, row, radius2);
+            push_within(index, pos, a, above, radius2);
+        } else {
+            if ![&below, &row, &above].into_iter().all(reaches) {
+                return false;
+            }
+            for range in [below, row, above] {
+                push_within(index, pos, a, range, radius2);
+            }
+        }
+        start.push(index.len() as u32);
+    }
+    // Growth doubles the capacity; give back what the list does not use
+    // (in place), keeping a margin for the next build.
+    if index.capacity() > index.len() + index.len() / 4 {
+        index.shrink_to(index.len() + index.len() / 8);
+    }
+    true
 }
 
 /// Appends to `index` the candidates b in `range` with |x_a - x_b|^2 <
@@ -333,13 +493,14 @@ struct Block {
 /// about 33 against 12.5 ms at 160k particles, `benches/neighbours.rs`;
 /// this takes about 20-23.)
 #[inline(always)]
-fn push_within(
-    index: &mut Vec<u32>,
+fn push_within<E: Entry>(
+    index: &mut Vec<E>,
     pos: &[Vector],
-    xa: Vector,
+    a: usize,
     range: Range<usize>,
     radius2: f64,
 ) {
+    let xa = pos[a];
     let inside = |x: &Vector| {
         let d = xa - x;
         d.x * d.x + d.y * d.y < radius2
@@ -349,20 +510,20 @@ fn push_within(
     let len = index.len();
     let room = &mut index.spare_capacity_mut()[..candidates.len()];
     let mut k = 0;
-    let mut b = range.start as u32;
+    let mut b = range.start;
     let mut groups = candidates.chunks_exact(LANES);
     for g in &mut groups {
         let hit: [bool; LANES] = std::array::from_fn(|j| inside(&g[j]));
         if hit.iter().any(|&h| h) {
             for (j, &h) in hit.iter().enumerate() {
-                room[k].write(b + j as u32);
+                room[k].write(E::new(a, b + j));
                 k += h as usize;
             }
         }
-        b += LANES as u32;
+        b += LANES;
     }
     for x in groups.remainder() {
-        room[k].write(b);
+        room[k].write(E::new(a, b));
         k += inside(x) as usize;
         b += 1;
     }
@@ -409,34 +570,32 @@ impl Neighbours {
         let n = pos.len();
         self.blocks.resize_with(n.div_ceil(BLOCK), Block::default);
         // Each task lists one block, in index order: the list does not
-        // depend on the thread count.
+        // depend on the thread count. A block is listed in offsets where
+        // they reach, else in indices.
         self.blocks
             .par_iter_mut()
             .enumerate()
-            .for_each(|(blk, Block { start, index })| {
-                start.clear();
-                index.clear();
-                start.push(0u32);
-                for a in blk * BLOCK..((blk + 1) * BLOCK).min(n) {
-                    let [below, row, above] = grid.candidates(a);
-                    if after_only {
-                        // a lies in its own row's range; the row below
-                        // holds only b < a.
-                        push_within(index, pos, pos[a], a + 1..row.end, radius2);
-                        push_within(index, pos, pos[a], above, radius2);
-                    } else {
-                        for range in [below, row, above] {
-                            push_within(index, pos, pos[a], range, radius2);
-                        }
-                    }
-                    start.push(index.len() as u32);
-                }
-                // Growth doubles the capacity; give back what the list
-                // does not use (in place), keeping a margin for the next
-                // build.
-                if index.capacity() > index.len() + index.len() / 4 {
-                    index.shrink_to(index.len() + index.len() / 8);
-                }
+            .for_each(|(blk, Block { start, entries })| {
+                let of = blk * BLOCK..((blk + 1) * BLOCK).min(n);
+                let mut near = match std::mem::take(entries) {
+                    Entries::Near(v) => v,
+                    Entries::Far(_) => Vec::new(),
+                };
+                *entries = if fill_rows(
+                    start,
+                    &mut near,
+                    &grid,
+                    pos,
+                    of.clone(),
+                    after_only,
+                    radius2,
+                ) {
+                    Entries::Near(near)
+                } else {
+                    let mut far = Vec::new();
+                    fill_rows(start, &mut far, &grid, pos, of, after_only, radius2);
+                    Entries::Far(far)
+                };
             });
         self.grid = grid;
         self.n = n;
@@ -460,7 +619,12 @@ impl Neighbours {
     /// Total number of entries held: the ordered pairs (self pairs
     /// included) of a full list, each pair once of a list after a only.
     pub fn pairs(&self) -> usize {
-        self.blocks.iter().map(|b| b.index.len()).sum()
+        (self.blocks.iter())
+            .map(|b| match &b.entries {
+                Entries::Near(e) => e.len(),
+                Entries::Far(e) => e.len(),
+            })
+            .sum()
     }
 
     /// The ordered pairs (a, b) within the list's radius, self pairs
@@ -496,16 +660,22 @@ impl Neighbours {
     /// Bytes held by the list and its grid.
     pub fn bytes(&self) -> usize {
         let rows: usize = (self.blocks.iter())
-            .map(|b| b.start.capacity() + b.index.capacity())
+            .map(|b| {
+                4 * b.start.capacity()
+                    + match &b.entries {
+                        Entries::Near(e) => 2 * e.capacity(),
+                        Entries::Far(e) => 4 * e.capacity(),
+                    }
+            })
             .sum();
-        4 * rows + self.grid.bytes()
+        rows + self.grid.bytes()
     }
 
     /// The neighbours of particle a (indices into the sorted arrays), of a
     /// full list: a list that holds each pair once has no such row (a
     /// caller that asks is a defect, and stops here).
     #[inline(always)]
-    pub fn of(&self, a: usize) -> &[u32] {
+    pub fn of(&self, a: usize) -> Row<'_> {
         assert!(
             !self.after_only,
             "a list of each pair once read as a full list"
@@ -515,10 +685,15 @@ impl Neighbours {
 
     /// The entries held for particle a.
     #[inline(always)]
-    fn row(&self, a: usize) -> &[u32] {
+    fn row(&self, a: usize) -> Row<'_> {
         let block = &self.blocks[a >> BLOCK_BITS];
         let i = a & (BLOCK - 1);
-        &block.index[block.start[i] as usize..block.start[i + 1] as usize]
+        let held = block.start[i] as usize..block.start[i + 1] as usize;
+        let entries = match &block.entries {
+            Entries::Near(e) => RowEntries::Near(&e[held]),
+            Entries::Far(e) => RowEntries::Far(&e[held]),
+        };
+        Row { a, entries }
     }
 
     /// Calls `f(b, r_ab, r2)` for every listed neighbour b of a (a itself
@@ -528,8 +703,7 @@ impl Neighbours {
     #[inline(always)]
     pub fn for_each(&self, a: usize, pos: &[Vector], mut f: impl FnMut(usize, Vector, f64)) {
         let xa = pos[a];
-        for &b in self.of(a) {
-            let b = b as usize;
+        for b in self.of(a).iter() {
             let r_ab = xa - pos[b];
             f(b, r_ab, r_ab.norm_squared());
         }
@@ -561,7 +735,7 @@ impl Neighbours {
         eta2: Option<f64>,
         mut f: impl FnMut(&Group),
     ) {
-        self.lanes_over(a, self.of(a), pos, &g, eta2, &mut f)
+        self.lanes_over(self.of(a), pos, &g, eta2, &mut f)
     }
 
     /// The neighbours of a after it in the list's order: the b > a, since
@@ -569,12 +743,12 @@ impl Neighbours {
     /// ranges are, and follow each other). Over all a, each pair of the
     /// list once.
     #[inline(always)]
-    pub fn after(&self, a: usize) -> &[u32] {
+    pub fn after(&self, a: usize) -> Row<'_> {
         let l = self.row(a);
         if self.after_only {
             return l;
         }
-        &l[l.partition_point(|&b| b as usize <= a)..]
+        l.after_a()
     }
 
     /// As `for_each_lanes`, over the neighbours b > a only.
@@ -587,18 +761,35 @@ impl Neighbours {
         eta2: Option<f64>,
         mut f: impl FnMut(&Group),
     ) {
-        self.lanes_over(a, self.after(a), pos, &g, eta2, &mut f)
+        self.lanes_over(self.after(a), pos, &g, eta2, &mut f)
     }
 
-    /// `for_each_lanes` over `list` (a's list or part of it). `g` and `f`
-    /// are taken by reference, so that they are called directly (not
-    /// through the shim of a reference to a closure, which the compiler
-    /// does not always inline).
+    /// `for_each_lanes` over `row` (a's row or part of it), in the form
+    /// its block holds it.
     #[inline(always)]
     fn lanes_over<G: Fn(&[f64; LANES]) -> [f64; LANES], F: FnMut(&Group)>(
         &self,
+        row: Row<'_>,
+        pos: &[Vector],
+        g: &G,
+        eta2: Option<f64>,
+        f: &mut F,
+    ) {
+        match row.entries {
+            RowEntries::Near(e) => self.lanes_of(row.a, e, pos, g, eta2, f),
+            RowEntries::Far(e) => self.lanes_of(row.a, e, pos, g, eta2, f),
+        }
+    }
+
+    /// `for_each_lanes` over the entries `list` of a. `g` and `f` are
+    /// taken by reference, so that they are called directly (not through
+    /// the shim of a reference to a closure, which the compiler does not
+    /// always inline).
+    #[inline(always)]
+    fn lanes_of<E: Entry, G: Fn(&[f64; LANES]) -> [f64; LANES], F: FnMut(&Group)>(
+        &self,
         a: usize,
-        list: &[u32],
+        list: &[E],
         pos: &[Vector],
         g: &G,
         eta2: Option<f64>,
@@ -612,11 +803,14 @@ impl Neighbours {
         let xa = pos[a];
         let (full, rest) = list.as_chunks::<LANES>();
         for c in full {
-            group(xa, pos, self.n, c, LANES, g, eta2, f);
+            let c = c.map(|e| e.b(a) as u32);
+            group(xa, pos, self.n, &c, LANES, g, eta2, f);
         }
         if !rest.is_empty() {
             let mut c = [a as u32; LANES];
-            c[..rest.len()].copy_from_slice(rest);
+            for (c, e) in c.iter_mut().zip(rest) {
+                *c = e.b(a) as u32;
+            }
             group(xa, pos, self.n, &c, rest.len(), g, eta2, f);
         }
     }

@@ -128,10 +128,10 @@ fn verlet_list_holds_every_pair_within_the_support_until_half_the_skin() {
     // Exactly the brute-force pairs within support + skin, by original index.
     let mut listed = BTreeSet::new();
     for a in 0..ps.len() {
-        let nb = list.of(a);
+        let nb = list.of(a).to_vec();
         // Rows come in order and cells within a row, so indices rise.
         assert!(nb.windows(2).all(|w| w[0] < w[1]));
-        for &b in nb {
+        for b in nb {
             listed.insert((order[a] as usize, order[b as usize] as usize));
         }
     }
@@ -145,7 +145,7 @@ fn verlet_list_holds_every_pair_within_the_support_until_half_the_skin() {
     }
     let mut missing = 0;
     for a in 0..ps.len() {
-        let nb: BTreeSet<u32> = list.of(a).iter().copied().collect();
+        let nb: BTreeSet<u32> = list.of(a).to_vec().into_iter().collect();
         for b in 0..ps.len() {
             if (ps.pos[a] - ps.pos[b]).norm() < support && !nb.contains(&(b as u32)) {
                 missing += 1;
@@ -179,8 +179,12 @@ fn a_list_of_each_pair_once_holds_the_full_lists_later_neighbours() {
     assert!(once.after_only() && !full.after_only());
     let mut held = 0;
     for a in 0..ps.len() {
-        assert_eq!(once.after(a), full.after(a), "particle {a}");
-        assert!(once.after(a).iter().all(|&b| b as usize > a));
+        assert_eq!(
+            once.after(a).to_vec(),
+            full.after(a).to_vec(),
+            "particle {a}"
+        );
+        assert!(once.after(a).iter().all(|b| b > a));
         held += once.after(a).len();
     }
     assert_eq!(once.pairs(), held);
@@ -194,4 +198,75 @@ fn a_list_of_each_pair_once_holds_the_full_lists_later_neighbours() {
     );
     let read_as_full = std::panic::catch_unwind(|| once.of(0).len());
     assert!(read_as_full.is_err());
+}
+
+/// A row holds its neighbours as two-byte offsets from its particle where
+/// they reach (32767 places) and as indices where they do not: on a strip
+/// so wide that a grid row holds more than 32767 particles, the rows of
+/// both lists (full and each pair once) are still exactly the pairs
+/// within the radius, and the list takes more than two bytes an entry;
+/// on a tank of usual proportions it takes two (plus the row starts).
+#[test]
+fn rows_beyond_an_offsets_reach_are_held_as_indices() {
+    use splashdown::neighbours::Neighbours;
+    use splashdown::particles::{Kind, Particles};
+    let dx = 1.0;
+    let radius = 1.5 * dx;
+    let strip = |columns: usize, rows: usize| {
+        let mut ps = Particles::default();
+        for j in 0..rows {
+            for i in 0..columns {
+                // A little off the lattice, so distances are not ties.
+                let x = Vector::new(i as f64 * dx + 0.01 * j as f64, j as f64 * dx * 0.9);
+                ps.push(Kind::Fluid, x, 1000.0, 1.0);
+            }
+        }
+        ps
+    };
+    for (columns, rows, far) in [(40_000, 3, true), (200, 100, false)] {
+        let mut ps = strip(columns, rows);
+        let original = ps.pos.clone();
+        let brute: BTreeSet<(usize, usize)> = {
+            // The lattice's neighbours lie within two columns and two rows.
+            let mut pairs = BTreeSet::new();
+            for a in 0..original.len() {
+                let (ia, ja) = (a % columns, a / columns);
+                for jb in ja.saturating_sub(2)..(ja + 3).min(rows) {
+                    for ib in ia.saturating_sub(2)..(ia + 3).min(columns) {
+                        let b = jb * columns + ib;
+                        if (original[a] - original[b]).norm_squared() < radius * radius {
+                            pairs.insert((a, b));
+                        }
+                    }
+                }
+            }
+            pairs
+        };
+        let (full, order) = Neighbours::build(&mut ps, radius);
+        let mut once = Neighbours::default();
+        once.set_after_only(true);
+        once.refill(full.grid.clone(), &ps.pos);
+        let (mut listed, mut held) = (BTreeSet::new(), BTreeSet::new());
+        for a in 0..ps.len() {
+            for b in full.of(a).iter() {
+                listed.insert((order[a] as usize, order[b] as usize));
+            }
+            assert_eq!(once.after(a).to_vec(), full.after(a).to_vec());
+            for b in once.after(a).iter() {
+                held.insert((order[a] as usize, order[b] as usize));
+                held.insert((order[b] as usize, order[a] as usize));
+            }
+            held.insert((order[a] as usize, order[a] as usize));
+        }
+        assert_eq!(listed, brute, "{columns} x {rows}: the full list");
+        assert_eq!(held, brute, "{columns} x {rows}: each pair once");
+        // The row starts: one per particle and one per block of 512.
+        let starts = 4 * (ps.len() + ps.len().div_ceil(512));
+        let per_entry = (once.bytes() - once.grid.bytes() - starts) as f64 / once.pairs() as f64;
+        if far {
+            assert!(per_entry > 3.0, "{per_entry} bytes an entry");
+        } else {
+            assert!(per_entry < 3.0, "{per_entry} bytes an entry");
+        }
+    }
 }

@@ -267,10 +267,10 @@ fn the_neighbours_after_a_particle_are_those_of_higher_index() {
     assert!(!nb.after_only());
     let mut once = 0;
     for a in 0..nb.len() {
-        let list = nb.of(a);
+        let list = nb.of(a).to_vec();
         assert!(list.windows(2).all(|w| w[0] < w[1]), "list of {a}");
         let higher: Vec<u32> = list.iter().copied().filter(|&b| b as usize > a).collect();
-        assert_eq!(nb.after(a), &higher[..], "after {a}");
+        assert_eq!(nb.after(a).to_vec(), higher, "after {a}");
         once += higher.len();
     }
     // Self pairs aside, the list holds each pair twice.

@@ -145,7 +145,7 @@ fn pairs_once_of<Q: Scattered, T: PairTerm<Q>>(
     let a = own.a;
     // The window holds a and every b > a of its list (the rows'
     // invariant), so the slots below are in bounds.
-    let last = nb.after(a).last().map_or(a, |&b| b as usize);
+    let last = nb.after(a).last().unwrap_or(a);
     assert!(
         base <= a && last < base + q.len() && q.len() == s.len(),
         "a neighbour outside its row window"
