@@ -237,8 +237,68 @@ impl Particles {
     }
 }
 
-/// Reorders a per-particle array so that new index `i` holds old entry `order[i]`.
-pub fn reorder<T: Copy>(v: &mut Vec<T>, order: &[u32]) {
-    let sorted: Vec<T> = order.iter().map(|&i| v[i as usize]).collect();
-    *v = sorted;
+/// Reorders a per-particle array so that new index `i` holds old entry
+/// `order[i]` (a permutation of the indices). In place, one cycle of the
+/// permutation at a time, so a rebuild needs no second copy of the array
+/// (one bit per particle marks the entries already placed).
+pub fn reorder<T: Copy>(v: &mut [T], order: &[u32]) {
+    assert_eq!(v.len(), order.len(), "a reorder of another length");
+    let mut placed = vec![0u64; v.len().div_ceil(64)];
+    for start in 0..v.len() {
+        if placed[start / 64] >> (start % 64) & 1 == 1 {
+            continue;
+        }
+        // Walk the cycle through `start`: each slot takes the entry its
+        // order names, the last the first's, saved before it was overwritten.
+        let first = v[start];
+        let mut i = start;
+        loop {
+            placed[i / 64] |= 1 << (i % 64);
+            let from = order[i] as usize;
+            assert!(
+                from == start || placed[from / 64] >> (from % 64) & 1 == 0,
+                "a reorder by an order that is not a permutation"
+            );
+            if from == start {
+                v[i] = first;
+                break;
+            }
+            v[i] = v[from];
+            i = from;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// The reorder in place gives what a copy in the new order gives, on
+    /// permutations with fixed points, long cycles and short ones.
+    #[test]
+    fn reorder_in_place_matches_a_copy() {
+        let mut seed = 7u64;
+        let mut next = |n: usize| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) as usize % n
+        };
+        for n in [0, 1, 2, 63, 64, 65, 1000] {
+            let mut order: Vec<u32> = (0..n as u32).collect();
+            // A shuffle that leaves some entries in place.
+            for i in (1..n).rev() {
+                if next(4) > 0 {
+                    order.swap(i, next(i + 1));
+                }
+            }
+            let old: Vec<f64> = (0..n).map(|i| i as f64 * 1.5 - 7.0).collect();
+            let copy: Vec<f64> = order.iter().map(|&i| old[i as usize]).collect();
+            let mut v = old.clone();
+            super::reorder(&mut v, &order);
+            assert_eq!(v, copy, "n = {n}");
+        }
+        let not_a_permutation = std::panic::catch_unwind(|| {
+            super::reorder(&mut [1.0, 2.0], &[1, 1]);
+        });
+        assert!(not_a_permutation.is_err());
+    }
 }

@@ -44,38 +44,39 @@ pub fn write(dir: &Path, scene: &Scene, sim: &Simulation) -> Result<Vec<PathBuf>
     write_rows(&mut out).map_err(|e| Error::io(&csv_path, e))?;
     drop(out);
 
-    let mut coloured = Vec::new();
-    let mut grey = Vec::new();
-    for i in 0..ps.len() {
-        let x = ps.pos[i];
-        match ps.kind[i] {
-            Kind::Fluid => coloured.push((x.x, x.y, ps.p[i])),
-            _ => grey.push((x.x, x.y)),
-        }
-    }
+    // The particles are drawn straight from the arrays, not copied.
+    let fluid = move |i: &usize| ps.kind[*i] == Kind::Fluid;
+    let coloured = (0..ps.len())
+        .filter(fluid)
+        .map(move |i| (ps.pos[i].x, ps.pos[i].y, ps.p[i]));
+    let grey = (0..ps.len())
+        .filter(move |i| !fluid(i))
+        .map(move |i| (ps.pos[i].x, ps.pos[i].y));
     // The colour scale spans the 1st to 99th percentile of the fluid's
     // pressures, so a few spray particles do not wash out the bulk (the
     // CSV keeps every value).
-    let mut sorted: Vec<f64> = coloured
-        .iter()
-        .map(|c| c.2)
+    let mut p: Vec<f64> = (coloured.clone().map(|c| c.2))
         .filter(|p| p.is_finite())
         .collect();
-    sorted.sort_by(f64::total_cmp);
-    let range = (!sorted.is_empty()).then(|| {
-        let at = |q: f64| sorted[((sorted.len() - 1) as f64 * q).round() as usize];
-        (at(0.01), at(0.99))
-    });
+    let range = (!p.is_empty()).then(|| (percentile(&mut p, 0.01), percentile(&mut p, 0.99)));
     plot::particle_snapshot(
         &png_path,
         &format!("{}   t = {t:.3} s", scene.name),
-        &coloured,
+        coloured,
         "pressure (Pa), 1-99 % range",
         range,
-        &grey,
+        grey,
         &sim.bodies.iter().map(|b| b.outline()).collect::<Vec<_>>(),
         scene.dx,
     )
     .map_err(|e| Error::Output(e.to_string()))?;
     Ok(vec![csv_path, png_path])
+}
+
+/// The value at fraction `q` of the way through `v` in increasing order
+/// (the element at the rounded rank, as sorting would give it); `v` is
+/// reordered. `v` must not be empty.
+fn percentile(v: &mut [f64], q: f64) -> f64 {
+    let rank = ((v.len() - 1) as f64 * q).round() as usize;
+    *v.select_nth_unstable_by(rank, f64::total_cmp).1
 }

@@ -206,7 +206,17 @@ mod tests {
         let err = line_plot(&path, "t", "x", "y", &[], false).unwrap_err();
         assert!(err.to_string().contains("plot.png"), "{err}");
         let not_png = scratch_dir("errors").join("plot.svg");
-        assert!(particle_snapshot(&not_png, "t", &[], "p", None, &[], &[], 0.1).is_err());
+        assert!(particle_snapshot(
+            &not_png,
+            "t",
+            std::iter::empty(),
+            "p",
+            None,
+            std::iter::empty(),
+            &[],
+            0.1
+        )
+        .is_err());
         clean_up(&scratch_dir("errors"));
     }
 }

@@ -58,24 +58,33 @@ pub(super) const BAD_VALUE: RGBColor = RGBColor(255, 0, 255);
 /// is ignored, and a zero-width value range is widened. With no coloured points
 /// and no `range` the colour bar is left out; with no finite positions at all the
 /// PNG shows the title and "no data". `path` must end in `.png`.
+///
+/// The points are taken as iterators (walked once for the extent, once for
+/// the values' span and once to draw), so a caller need not copy its
+/// particles into a list first.
 #[allow(clippy::too_many_arguments)]
-pub fn particle_snapshot(
+pub fn particle_snapshot<C, G>(
     path: &Path,
     title: &str,
-    coloured: &[(f64, f64, f64)],
+    coloured: C,
     value_label: &str,
     range: Option<(f64, f64)>,
-    grey: &[(f64, f64)],
+    grey: G,
     outlines: &[Vec<(f64, f64)>],
     dot_spacing: f64,
-) -> Result<(), PlotError> {
+) -> Result<(), PlotError>
+where
+    C: IntoIterator<Item = (f64, f64, f64)> + Clone,
+    G: IntoIterator<Item = (f64, f64)> + Clone,
+{
     write_plot(path, || {
         let spacing = if dot_spacing.is_finite() && dot_spacing > 0.0 {
             dot_spacing
         } else {
             0.0
         };
-        let Some((x, y)) = particle_extent(coloured, grey, outlines, spacing) else {
+        let Some((x, y)) = particle_extent(coloured.clone(), grey.clone(), outlines, spacing)
+        else {
             let root = BitMapBackend::new(path, (SNAP_WIDTH, 600)).into_drawing_area();
             root.fill(&WHITE)?;
             draw_no_data(&root, title, 26.0, SNAP_TITLE_HEIGHT)?;
@@ -84,7 +93,7 @@ pub fn particle_snapshot(
         };
         check_drawable(&[x, y])?;
         let frame = SnapshotFrame::fit(x, y);
-        let values = value_span(coloured, range);
+        let values = value_span(coloured.clone(), range);
         if let Some(v) = values {
             check_drawable(&[v])?;
         }
@@ -120,16 +129,13 @@ pub fn particle_snapshot(
         let colour_map = ColourMap::viridis();
         let finite_xy = |&(x, y): &(f64, f64)| x.is_finite() && y.is_finite();
         let dot = Dot::for_diameter(spacing * frame.px_per_m);
-        let walls = grey
-            .iter()
-            .copied()
+        let walls = (grey.clone().into_iter())
             .filter(finite_xy)
             .map(|p| (p, WALL_GREY));
         dot.draw_all(&mut chart, walls)?;
-        let fluid = coloured
-            .iter()
+        let fluid = (coloured.clone().into_iter())
             .filter(|(x, y, _)| finite_xy(&(*x, *y)))
-            .map(|&(x, y, value)| {
+            .map(|(x, y, value)| {
                 let colour = match values {
                     Some(span) if value.is_finite() => colour_map.at(span.fraction_of(value)),
                     _ => BAD_VALUE,
@@ -165,16 +171,15 @@ pub fn particle_snapshot(
 /// Bounding box of all finite particle and outline positions, padded by half a
 /// particle spacing plus 3% so edge dots are not clipped.
 pub(super) fn particle_extent(
-    coloured: &[(f64, f64, f64)],
-    grey: &[(f64, f64)],
+    coloured: impl IntoIterator<Item = (f64, f64, f64)> + Clone,
+    grey: impl IntoIterator<Item = (f64, f64)> + Clone,
     outlines: &[Vec<(f64, f64)>],
     spacing: f64,
 ) -> Option<(Span, Span)> {
     let positions = || {
-        coloured
-            .iter()
-            .map(|&(x, y, _)| (x, y))
-            .chain(grey.iter().copied())
+        (coloured.clone().into_iter())
+            .map(|(x, y, _)| (x, y))
+            .chain(grey.clone())
             .chain(outlines.iter().flatten().copied())
             .filter(|(x, y)| x.is_finite() && y.is_finite())
     };
@@ -192,7 +197,10 @@ pub(super) fn particle_extent(
 
 /// The colour scale's range: `range` if usable, else the extent of the finite
 /// values of the drawn particles.
-pub(super) fn value_span(coloured: &[(f64, f64, f64)], range: Option<(f64, f64)>) -> Option<Span> {
+pub(super) fn value_span(
+    coloured: impl IntoIterator<Item = (f64, f64, f64)>,
+    range: Option<(f64, f64)>,
+) -> Option<Span> {
     let given = range
         .filter(|(a, b)| a.is_finite() && b.is_finite())
         .map(|(a, b)| Span {
@@ -202,9 +210,7 @@ pub(super) fn value_span(coloured: &[(f64, f64, f64)], range: Option<(f64, f64)>
     given
         .or_else(|| {
             // Only particles that are actually drawn count.
-            let drawn = coloured
-                .iter()
-                .filter(|p| p.0.is_finite() && p.1.is_finite());
+            let drawn = (coloured.into_iter()).filter(|p| p.0.is_finite() && p.1.is_finite());
             Span::covering(drawn.map(|p| p.2))
         })
         .map(Span::unflattened_linear)
@@ -348,10 +354,10 @@ mod tests {
         particle_snapshot(
             &path,
             "t = 0.350 s",
-            &fluid,
+            fluid.iter().copied(),
             "pressure (Pa)",
             None,
-            &walls,
+            walls.iter().copied(),
             &body,
             0.01,
         )
@@ -364,22 +370,43 @@ mod tests {
     fn degenerate_snapshots_are_written() {
         let dir = scratch_dir("snapshot-degenerate");
         let empty = dir.join("empty.png");
-        particle_snapshot(&empty, "empty", &[], "p", None, &[], &[], 0.01).unwrap();
+        particle_snapshot(
+            &empty,
+            "empty",
+            std::iter::empty(),
+            "p",
+            None,
+            std::iter::empty(),
+            &[],
+            0.01,
+        )
+        .unwrap();
         assert_png(&empty);
 
         // Constant values, a single column of particles, a flat given range.
         let column: Vec<_> = (0..10).map(|i| (0.0, i as f64 * 0.1, 3.0)).collect();
         let constant = dir.join("constant.png");
-        particle_snapshot(&constant, "constant", &column, "p", None, &[], &[], 0.1).unwrap();
+        let column = || column.iter().copied();
+        particle_snapshot(
+            &constant,
+            "constant",
+            column(),
+            "p",
+            None,
+            std::iter::empty(),
+            &[],
+            0.1,
+        )
+        .unwrap();
         assert_png(&constant);
         let flat_range = dir.join("flat-range.png");
         particle_snapshot(
             &flat_range,
             "flat",
-            &column,
+            column(),
             "p",
             Some((2.0, 2.0)),
-            &[],
+            std::iter::empty(),
             &[],
             0.1,
         )
@@ -387,14 +414,14 @@ mod tests {
         assert_png(&flat_range);
 
         let untitled = dir.join("untitled.png");
-        let line = vec![(0.0, 0.0, 1.0), (1.0, 0.0, 2.0)];
+        let line = [(0.0, 0.0, 1.0), (1.0, 0.0, 2.0)];
         particle_snapshot(
             &untitled,
             "",
-            &line,
+            line.iter().copied(),
             "",
             Some((f64::NAN, 1.0)),
-            &[],
+            std::iter::empty(),
             &[],
             -1.0,
         )
@@ -403,7 +430,18 @@ mod tests {
 
         let lone = dir.join("lone.png");
         let bad = [(1.0, 1.0, f64::NAN), (f64::NAN, 0.0, 1.0)];
-        particle_snapshot(&lone, "lone", &bad, "p", None, &[], &[vec![]], f64::NAN).unwrap();
+        let bad = bad.iter().copied();
+        particle_snapshot(
+            &lone,
+            "lone",
+            bad,
+            "p",
+            None,
+            std::iter::empty(),
+            &[vec![]],
+            f64::NAN,
+        )
+        .unwrap();
         assert_png(&lone);
         clean_up(&dir);
     }
