@@ -532,7 +532,7 @@ pub fn place_particles(ps: &mut Particles, bodies: &[Body]) {
             continue;
         }
         let body = &bodies[b as usize];
-        let r = body.rotate(&ps.local[i]);
+        let r = body.rotate(&ps.local(i));
         ps.pos[i] = body.centre + r;
         ps.vel_half[i] = body.vel_half + Vector::new(-r.y, r.x) * body.omega_half;
     }

@@ -45,11 +45,15 @@ macro_rules! per_particle {
         pub struct $name:ident, one $record:ident {
             $( $(#[$fmeta:meta])* pub $field:ident : $ty:ty ),* $(,)?
         }
+        $( beside {
+            $( $(#[$bmeta:meta])* pub $bfield:ident : $bty:ty ),* $(,)?
+        } )?
     ) => {
         $(#[$smeta])*
         #[derive(Clone, Debug, Default)]
         pub struct $name {
             $( $(#[$fmeta])* pub $field: Vec<$ty>, )*
+            $($( $(#[$bmeta])* pub $bfield: $bty, )*)?
         }
 
         /// The values of one entry of every array.
@@ -64,17 +68,29 @@ macro_rules! per_particle {
                 $( self.$field.push(r.$field); )*
             }
 
-            /// Reorders every array so that new index `i` holds old entry
-            /// `order[i]`; an array still empty (not computed yet) stays empty.
-            pub fn permute(&mut self, order: &[u32]) {
-                $( if !self.$field.is_empty() {
-                    $crate::particles::reorder(&mut self.$field, order);
-                } )*
+            /// Gives back the room the arrays' growth left beyond their
+            /// entries.
+            pub fn shrink_to_fit(&mut self) {
+                $( self.$field.shrink_to_fit(); )*
             }
 
-            /// Writes every array, in storage order, into a checkpoint.
+            /// Reorders every array so that new index `i` holds old entry
+            /// `order[i]`; an array still empty (not computed yet) stays empty.
+            /// The arrays are reordered side by side, one task each.
+            pub fn permute(&mut self, order: &[u32]) {
+                rayon::scope(|tasks| {
+                    $( if !self.$field.is_empty() {
+                        let v = &mut self.$field;
+                        tasks.spawn(move |_| $crate::particles::reorder(v, order));
+                    } )*
+                });
+            }
+
+            /// Writes every array, in storage order, into a checkpoint
+            /// (and what is kept beside the arrays).
             pub fn save(&self, e: &mut $crate::checkpoint::Encoder) {
                 $( <$ty as $crate::checkpoint::Column>::save(&self.$field, e); )*
+                $($( $crate::particles::Beside::save(&self.$bfield, e); )*)?
             }
 
             /// Reads the arrays `save` wrote: each of `n` entries, or empty
@@ -99,10 +115,49 @@ macro_rules! per_particle {
                         }
                         v
                     }, )*
+                    $($( $bfield: <$bty as $crate::particles::Beside>::restore(d)?, )*)?
                 })
             }
         }
     };
+}
+
+/// What a structure of per-particle arrays keeps beside them (the
+/// `beside` block of `per_particle!`): not reordered with the particles,
+/// saved in checkpoints after the arrays.
+pub trait Beside: Sized {
+    fn save(&self, e: &mut crate::checkpoint::Encoder);
+    fn restore(d: &mut crate::checkpoint::Decoder) -> Result<Self, String>;
+}
+
+/// `Particles::solid` of a fluid particle: it has no entry in `solids`.
+pub const NO_SOLID: u32 = u32::MAX;
+
+per_particle! {
+    /// The frames of the wall and body particles: one entry per such
+    /// particle, in the order of their creation (`Particles::solid` is a
+    /// particle's entry). Fluid particles, nearly all of a run, have none,
+    /// so a run holds these 32 bytes for the few particles that use them.
+    pub struct Solids, one Solid {
+        /// A body particle's offset from its body's centre, in the body
+        /// frame (zero for a wall particle).
+        pub local: Vector,
+        /// The particle's ghost node, its mirror across the boundary
+        /// interface (`boundary::layout`): in world coordinates for a
+        /// wall, in the body frame for a body particle.
+        pub ghost: Vector,
+    }
+}
+
+impl Beside for Solids {
+    fn save(&self, e: &mut crate::checkpoint::Encoder) {
+        e.u64(self.local.len() as u64);
+        Solids::save(self, e);
+    }
+    fn restore(d: &mut crate::checkpoint::Decoder) -> Result<Self, String> {
+        let n = d.u64()? as usize;
+        Solids::restore(d, n, false)
+    }
 }
 
 per_particle! {
@@ -124,19 +179,18 @@ per_particle! {
         pub id: u32,
         /// The body a body particle belongs to (`body::NO_BODY` for others).
         pub body: u32,
-        /// A body particle's offset from its body's centre, in the body frame.
-        pub local: Vector,
+        /// A wall or body particle's entry in `solids` (`NO_SOLID` for fluid).
+        pub solid: u32,
         /// Acceleration du/dt (m/s^2), the momentum equation's result.
         pub acc: Vector,
         /// Density rate d rho/dt (kg/m^3/s), the continuity equation's result.
         pub drho: f64,
         /// Half-step velocity of the leapfrog (m/s).
         pub vel_half: Vector,
-        /// A wall or body particle's ghost node, its mirror across the
-        /// boundary interface (`boundary::layout`): in world coordinates
-        /// for a wall, in the body frame for a body particle; unused for
-        /// fluid.
-        pub ghost: Vector,
+    }
+    beside {
+        /// The wall and body particles' offsets and ghost nodes.
+        pub solids: Solids,
     }
 }
 
@@ -181,19 +235,36 @@ impl Particles {
             kind,
             id,
             body: crate::body::NO_BODY,
-            local: Vector::zeros(),
+            solid: NO_SOLID,
             acc: Vector::zeros(),
             drho: 0.0,
             vel_half: Vector::zeros(),
-            ghost: pos,
         });
     }
 
     /// Appends a wall particle with its ghost node.
     pub fn push_wall(&mut self, pos: Vector, ghost: Vector, rho: f64, mass: f64) {
         self.push(Kind::Wall, pos, rho, mass);
+        self.push_solid(Vector::zeros(), ghost);
+    }
+
+    /// Gives the last particle an entry in `solids`.
+    fn push_solid(&mut self, local: Vector, ghost: Vector) {
         let last = self.len() - 1;
-        self.ghost[last] = ghost;
+        self.solid[last] = self.solids.local.len() as u32;
+        self.solids.push_record(Solid { local, ghost });
+    }
+
+    /// A body particle's offset from its body's centre, in the body frame.
+    /// Panics for a fluid particle (which has none).
+    pub fn local(&self, i: usize) -> Vector {
+        self.solids.local[self.solid[i] as usize]
+    }
+
+    /// A wall or body particle's ghost node (`Solids::ghost`). Panics for
+    /// a fluid particle (which has none).
+    pub fn ghost(&self, i: usize) -> Vector {
+        self.solids.ghost[self.solid[i] as usize]
     }
 
     /// Appends a particle of body `body` at body-frame offset `local`, with
@@ -211,8 +282,7 @@ impl Particles {
         self.push(Kind::Body, pos, rho, mass);
         let last = self.len() - 1;
         self.body[last] = body;
-        self.local[last] = local;
-        self.ghost[last] = ghost;
+        self.push_solid(local, ghost);
     }
 
     /// How many particles of each kind: (fluid, wall, body).

@@ -130,6 +130,9 @@ pub fn particles(scene: &Scene) -> Particles {
             ps.vel[last] = body.vel + Vector::new(-r.y, r.x) * body.omega;
         }
     }
+    // The arrays grew by doubling; a run keeps them at this size.
+    ps.shrink_to_fit();
+    ps.solids.shrink_to_fit();
     ps
 }
 

@@ -17,9 +17,9 @@ use std::time::{Duration, Instant};
 /// centre (m): the reach of a rotation.
 fn body_reach(ps: &Particles, n: usize) -> Vec<f64> {
     let mut reach = vec![0.0; n];
-    for (b, local) in ps.body.iter().zip(&ps.local) {
-        if (*b as usize) < n {
-            reach[*b as usize] = f64::max(reach[*b as usize], local.norm());
+    for (i, &b) in ps.body.iter().enumerate() {
+        if (b as usize) < n {
+            reach[b as usize] = f64::max(reach[b as usize], ps.local(i).norm());
         }
     }
     reach

@@ -319,3 +319,63 @@ fn the_surface_pressure_and_the_peak_force_of_a_submerged_body() {
     // The water rings: the peak is well above the buoyancy rho0 g A.
     assert!(peak.peak_vertical_force > rho0 * g * 0.01);
 }
+
+/// Only wall and body particles have a frame (`Particles::solids`: a
+/// body-frame offset and a ghost node): fluid particles have no entry,
+/// each wall or body particle has its own, and the entry stays the
+/// particle's when a neighbour rebuild reorders the arrays (the table is
+/// not reordered; each particle's `solid` travels with it).
+#[test]
+fn only_wall_and_body_particles_carry_a_frame_and_keep_it_when_reordered() {
+    use splashdown::particles::{Kind, NO_SOLID};
+    let dir = tempfile::tempdir().unwrap();
+    let source = r#"
+        spacing(0.01);
+        viscosity(1.0e-3);
+        gravity(0.0, -9.81);
+        sound_speed(25.0);
+        boundary("mdbc");
+        density_diffusion("fourtakas", 0.1);
+        tank(0.6, 0.4);
+        fluid_block(0.0, 0.0, 0.6, 0.25);
+        body(#{ shape: "circle", radius: 0.05, x: 0.3, y: 0.3, density: 500.0 });
+        run_until(0.001);
+        output_every(0.001);
+    "#;
+    let scene = scene_from(source, dir.path());
+    let bodies = splashdown::setup::bodies(&scene);
+    let mut ps = splashdown::setup::particles(&scene);
+    let (fluid, wall, body) = ps.count_by_kind();
+    assert!(fluid > 0 && wall > 0 && body > 0);
+    assert_eq!(ps.solids.local.len(), wall + body);
+    let mut seen = vec![false; wall + body];
+    for i in 0..ps.len() {
+        let s = ps.solid[i];
+        if ps.kind[i] == Kind::Fluid {
+            assert_eq!(s, NO_SOLID, "fluid particle {i} has a frame");
+        } else {
+            assert!(
+                !std::mem::replace(&mut seen[s as usize], true),
+                "entry {s} shared"
+            );
+        }
+    }
+    let frame_by_id = |ps: &splashdown::particles::Particles| {
+        let mut v: Vec<_> = (0..ps.len())
+            .filter(|&i| ps.kind[i] != Kind::Fluid)
+            .map(|i| (ps.id[i], ps.local(i), ps.ghost(i), ps.pos[i]))
+            .collect();
+        v.sort_by_key(|f| f.0);
+        v
+    };
+    let before = frame_by_id(&ps);
+    let (_, order) = splashdown::neighbours::Neighbours::build(&mut ps, 0.036);
+    assert!(order.iter().enumerate().any(|(i, &o)| o as usize != i));
+    assert_eq!(frame_by_id(&ps), before);
+    // A body particle sits at its body's centre plus its offset.
+    let centre = bodies[0].centre;
+    for i in (0..ps.len()).filter(|&i| ps.kind[i] == Kind::Body) {
+        let off = (centre + ps.local(i) - ps.pos[i]).norm();
+        assert!(off < 1e-12, "body particle {i} is {off} m off its place");
+    }
+}

@@ -254,9 +254,9 @@ impl Boundary {
                             let ghost = match kind {
                                 Kind::Body => {
                                     let m = &bodies[ps.body[i] as usize];
-                                    m.centre + m.rotate(&ps.ghost[i])
+                                    m.centre + m.rotate(&ps.ghost(i))
                                 }
-                                _ => ps.ghost[i],
+                                _ => ps.ghost(i),
                             };
                             Some(mdbc::extrapolate(k, fluid, ps, grid, i, &ghost))
                         }

@@ -38,7 +38,7 @@ pub fn surface_pressure(ps: &Particles, k: usize, body: &Body, dx: f64) -> Vec<S
     let mut out: Vec<SurfacePoint> = (0..ps.len())
         .filter(|&i| ps.kind[i] == Kind::Body && ps.body[i] as usize == k)
         .filter_map(|i| {
-            let (s, q, d) = body.shape.surface_point(&ps.local[i]);
+            let (s, q, d) = body.shape.surface_point(&ps.local(i));
             (d < dx).then(|| {
                 let w = body.centre + body.rotate(&q);
                 SurfacePoint {
