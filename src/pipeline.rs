@@ -135,8 +135,9 @@ pub struct Pipeline {
     /// The velocity the viscous terms see (`Fields::vel_seen`), written by
     /// the boundary pass (empty with DBC alone, which uses `vel_half`).
     vel_seen: Vec<Vector>,
-    /// The boundary pass's output (scratch).
-    extrapolated: Vec<Option<boundary::Extrapolated>>,
+    /// The boundary pass's output, one entry (index, result) per wall or
+    /// body particle (scratch).
+    extrapolated: Vec<(u32, Option<boundary::Extrapolated>)>,
     /// The instructions the passes run on (`crate::lanes`).
     pub isa: Isa,
     /// Whether the continuity, momentum and filter passes take each pair of the

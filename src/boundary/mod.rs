@@ -217,7 +217,9 @@ impl Boundary {
     /// `ps.rho`, `ps.p`, `p_rho2` and `vel_seen` of those particles and
     /// `vel_seen` = `ps.vel_half` of every other particle. `bodies` is the
     /// rigid motion of each body; `grid` that of the last neighbour build
-    /// (both models query it, not the list); `out` is scratch.
+    /// (both models query it, not the list); `out` is scratch, one entry
+    /// per wall or body particle (fluid particles, nearly all of a run,
+    /// take no room in it).
     #[allow(clippy::too_many_arguments)]
     pub fn extrapolate<K: Kernel>(
         &self,
@@ -228,44 +230,46 @@ impl Boundary {
         bodies: &[RigidMotion],
         p_rho2: &mut [f64],
         vel_seen: &mut Vec<Vector>,
-        out: &mut Vec<Option<Extrapolated>>,
+        out: &mut Vec<(u32, Option<Extrapolated>)>,
     ) {
-        let n = ps.len();
-        out.resize(n, None);
+        out.clear();
+        out.extend(
+            (0..ps.len() as u32)
+                .filter_map(|i| (ps.kind[i as usize] != Kind::Fluid).then_some((i, None))),
+        );
         {
             let ps: &Particles = ps;
-            out.par_iter_mut()
-                .enumerate()
-                .with_min_len(256)
-                .for_each(|(i, o)| {
-                    *o = match (ps.kind[i], self.model_of(ps, i)) {
-                        (Kind::Fluid, _) | (_, Model::Dbc) => None,
-                        (kind, Model::Adami(slip)) => {
-                            let (a_w, u_w) = match kind {
-                                Kind::Body => {
-                                    let m = &bodies[ps.body[i] as usize];
-                                    (m.acceleration_at(&ps.pos[i]), ps.vel_half[i])
-                                }
-                                _ => (Vector::zeros(), Vector::zeros()),
-                            };
-                            Some(adami::extrapolate(k, fluid, ps, grid, i, &a_w, &u_w, slip))
-                        }
-                        (kind, Model::Mdbc) => {
-                            let ghost = match kind {
-                                Kind::Body => {
-                                    let m = &bodies[ps.body[i] as usize];
-                                    m.centre + m.rotate(&ps.ghost(i))
-                                }
-                                _ => ps.ghost(i),
-                            };
-                            Some(mdbc::extrapolate(k, fluid, ps, grid, i, &ghost))
-                        }
-                    };
-                });
+            out.par_iter_mut().with_min_len(64).for_each(|(i, o)| {
+                let i = *i as usize;
+                *o = match (ps.kind[i], self.model_of(ps, i)) {
+                    (Kind::Fluid, _) | (_, Model::Dbc) => None,
+                    (kind, Model::Adami(slip)) => {
+                        let (a_w, u_w) = match kind {
+                            Kind::Body => {
+                                let m = &bodies[ps.body[i] as usize];
+                                (m.acceleration_at(&ps.pos[i]), ps.vel_half[i])
+                            }
+                            _ => (Vector::zeros(), Vector::zeros()),
+                        };
+                        Some(adami::extrapolate(k, fluid, ps, grid, i, &a_w, &u_w, slip))
+                    }
+                    (kind, Model::Mdbc) => {
+                        let ghost = match kind {
+                            Kind::Body => {
+                                let m = &bodies[ps.body[i] as usize];
+                                m.centre + m.rotate(&ps.ghost(i))
+                            }
+                            _ => ps.ghost(i),
+                        };
+                        Some(mdbc::extrapolate(k, fluid, ps, grid, i, &ghost))
+                    }
+                };
+            });
         }
         vel_seen.clone_from(&ps.vel_half);
-        for (i, o) in out.iter().enumerate() {
+        for &(i, o) in out.iter() {
             if let Some(e) = o {
+                let i = i as usize;
                 ps.rho[i] = e.rho;
                 ps.p[i] = e.p;
                 p_rho2[i] = e.p / (e.rho * e.rho);
