@@ -33,7 +33,9 @@ pub fn bodies(scene: &Scene) -> Vec<Body> {
 /// sites' coordinates decided: the box of
 /// `scenarios/stability/floating_box.rhai` lost the row beneath it and
 /// the column on its left but not on its right, and started with a
-/// sideways force of a tenth of its weight.
+/// sideways force of a tenth of its weight. The same margin keeps a
+/// lattice site at exactly `outer` from a circle whose rings replace the
+/// lattice near it (`FluidRings`), on every side alike.
 pub const SURFACE_TIE: f64 = 1e-9;
 
 /// Whether `x` lies within `margin` of a body's surface or inside it.
@@ -77,7 +79,8 @@ pub fn particles(scene: &Scene) -> Particles {
                     Some(offset) => site + offset(),
                     None => site,
                 };
-                let in_rings = rings.iter().any(|z| (x - z.centre).norm() < z.outer);
+                let in_rings =
+                    (rings.iter()).any(|z| (x - z.centre).norm() < z.outer - SURFACE_TIE * dx);
                 if !in_rings && !inside_body(&bodies, &x, (0.5 - SURFACE_TIE) * dx) {
                     ps.push(Kind::Fluid, x, rho, rho * sx * sy);
                 }

@@ -379,3 +379,62 @@ fn only_wall_and_body_particles_carry_a_frame_and_keep_it_when_reordered() {
         assert!(off < 1e-12, "body particle {i} is {off} m off its place");
     }
 }
+
+/// Where a submerged circle's rings of fluid meet the lattice (a site is
+/// the lattice's if it lies at least `outer` = R + 4 dx from the centre),
+/// the lattice kept is mirror-symmetric about the circle's vertical axis,
+/// and about its horizontal one, whether the centre lies on a lattice
+/// site (sites at exactly `outer` from it, ties that round-off must not
+/// decide) or between sites.
+#[test]
+fn the_lattice_around_a_circles_rings_is_mirror_symmetric() {
+    use splashdown::particles::Kind;
+    let dir = tempfile::tempdir().unwrap();
+    let dx = 0.01;
+    // Centre on a site ((i + 1/2) dx), and on a lattice node (i dx).
+    for (cx, cy, radius) in [
+        (0.305, 0.155, 0.05),
+        (0.3, 0.15, 0.05),
+        (0.305, 0.155, 0.04),
+    ] {
+        let source = format!(
+            r#"
+            spacing(0.01);
+            viscosity(1.0e-3);
+            gravity(0.0, -9.81);
+            sound_speed(25.0);
+            boundary("adami");
+            tank(0.61, 0.4);
+            fluid_block(0.0, 0.0, 0.61, 0.31);
+            body(#{{ shape: "circle", radius: {radius}, x: {cx}, y: {cy}, density: 1000.0 }});
+            run_until(0.001);
+            output_every(0.001);
+        "#
+        );
+        let scene = scene_from(&source, dir.path());
+        let ps = splashdown::setup::particles(&scene);
+        let outer = radius + splashdown::setup::FLUID_RINGS as f64 * dx;
+        let key = |x: f64, y: f64| ((x * 1e7).round() as i64, (y * 1e7).round() as i64);
+        let lattice: Vec<(f64, f64)> = (0..ps.len())
+            .filter(|&i| ps.kind[i] == Kind::Fluid)
+            .map(|i| (ps.pos[i].x - cx, ps.pos[i].y - cy))
+            .filter(|(x, y)| (x * x + y * y).sqrt() > outer - 0.25 * dx)
+            // A window around the circle, clear of the walls and surface,
+            // its edges between the lattice's rows and columns.
+            .filter(|(x, y)| x.abs() < 0.2475 && y.abs() < 0.1375)
+            .collect();
+        let sites: std::collections::BTreeSet<_> = lattice.iter().map(|p| key(p.0, p.1)).collect();
+        assert!(sites.len() > 500, "{} sites", sites.len());
+        for (axis, mirror) in [("vertical", (-1, 1)), ("horizontal", (1, -1))] {
+            let lonely: Vec<_> = (sites.iter())
+                .filter(|(x, y)| !sites.contains(&(mirror.0 * x, mirror.1 * y)))
+                .take(6)
+                .collect();
+            assert!(
+                lonely.is_empty(),
+                "centre ({cx}, {cy}), R = {radius}: sites (1e-7 m from the centre) without a \
+                 mirror image across the {axis} axis: {lonely:?}"
+            );
+        }
+    }
+}
