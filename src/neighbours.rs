@@ -291,7 +291,8 @@ const BLOCK: usize = 1 << BLOCK_BITS;
 /// skin are summed too: every pair term carries the kernel or its gradient,
 /// which vanish beyond the support, so the passes need no distance test.
 /// Storage is compressed rows in blocks of `BLOCK` particles, each block
-/// built by one task and kept as it was built (no copy into one array).
+/// built by one task and kept as it was built (no copy into one array),
+/// each entry in two bytes where it can be (`Entries`).
 ///
 /// A list can hold each pair once instead (`set_after_only`): for every
 /// particle a only the b > a, which are all a scene needs when every pass
