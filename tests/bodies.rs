@@ -181,19 +181,9 @@ fn a_light_body_floats_at_its_archimedes_draft() {
 fn the_lattice_meets_a_box_at_half_a_spacing_on_every_side() {
     let dir = tempfile::tempdir().unwrap();
     let dx = 0.01;
-    let source = r#"
-        spacing(0.01);
-        viscosity(1.0e-3);
-        gravity(0.0, -9.81);
-        sound_speed(25.0);
-        boundary("dbc");
-        tank(0.6, 0.4);
-        fluid_block(0.0, 0.0, 0.6, 0.25);
-        body(#{ shape: "rectangle", width: 0.2, height: 0.1, x: 0.3, y: 0.25, density: 500.0 });
-        run_until(0.001);
-        output_every(0.001);
-    "#;
-    let scene = scene_from(source, dir.path());
+    let body = r#"shape: "rectangle", width: 0.2, height: 0.1, x: 0.3, y: 0.25, density: 500.0"#;
+    let source = still_tank(r#"boundary("dbc");"#, 0.6, 0.25, body);
+    let scene = scene_from(&source, dir.path());
     let ps = splashdown::setup::particles(&scene);
     let fluid: Vec<[f64; 2]> = (0..ps.len())
         .filter(|&i| ps.kind[i] == splashdown::particles::Kind::Fluid)
@@ -329,20 +319,9 @@ fn the_surface_pressure_and_the_peak_force_of_a_submerged_body() {
 fn only_wall_and_body_particles_carry_a_frame_and_keep_it_when_reordered() {
     use splashdown::particles::{Kind, NO_SOLID};
     let dir = tempfile::tempdir().unwrap();
-    let source = r#"
-        spacing(0.01);
-        viscosity(1.0e-3);
-        gravity(0.0, -9.81);
-        sound_speed(25.0);
-        boundary("mdbc");
-        density_diffusion("fourtakas", 0.1);
-        tank(0.6, 0.4);
-        fluid_block(0.0, 0.0, 0.6, 0.25);
-        body(#{ shape: "circle", radius: 0.05, x: 0.3, y: 0.3, density: 500.0 });
-        run_until(0.001);
-        output_every(0.001);
-    "#;
-    let scene = scene_from(source, dir.path());
+    let models = r#"boundary("mdbc"); density_diffusion("fourtakas", 0.1);"#;
+    let body = r#"shape: "circle", radius: 0.05, x: 0.3, y: 0.3, density: 500.0"#;
+    let scene = scene_from(&still_tank(models, 0.6, 0.25, body), dir.path());
     let bodies = splashdown::setup::bodies(&scene);
     let mut ps = splashdown::setup::particles(&scene);
     let (fluid, wall, body) = ps.count_by_kind();
@@ -397,20 +376,9 @@ fn the_lattice_around_a_circles_rings_is_mirror_symmetric() {
         (0.3, 0.15, 0.05),
         (0.305, 0.155, 0.04),
     ] {
-        let source = format!(
-            r#"
-            spacing(0.01);
-            viscosity(1.0e-3);
-            gravity(0.0, -9.81);
-            sound_speed(25.0);
-            boundary("adami");
-            tank(0.61, 0.4);
-            fluid_block(0.0, 0.0, 0.61, 0.31);
-            body(#{{ shape: "circle", radius: {radius}, x: {cx}, y: {cy}, density: 1000.0 }});
-            run_until(0.001);
-            output_every(0.001);
-        "#
-        );
+        let body =
+            format!(r#"shape: "circle", radius: {radius}, x: {cx}, y: {cy}, density: 1000.0"#);
+        let source = still_tank(r#"boundary("adami");"#, 0.61, 0.31, &body);
         let scene = scene_from(&source, dir.path());
         let ps = splashdown::setup::particles(&scene);
         let outer = radius + splashdown::setup::FLUID_RINGS as f64 * dx;
@@ -437,4 +405,24 @@ fn the_lattice_around_a_circles_rings_is_mirror_symmetric() {
             );
         }
     }
+}
+
+/// A scene of still water `depth` deep in a tank `width` wide (and 0.4 m
+/// high) at dx = 1 cm, with the boundary and stabiliser lines `models` and
+/// one body of the keys `body`, run for a millisecond.
+fn still_tank(models: &str, width: f64, depth: f64, body: &str) -> String {
+    format!(
+        r#"
+        spacing(0.01);
+        viscosity(1.0e-3);
+        gravity(0.0, -9.81);
+        sound_speed(25.0);
+        {models}
+        tank({width}, 0.4);
+        fluid_block(0.0, 0.0, {width}, {depth});
+        body(#{{ {body} }});
+        run_until(0.001);
+        output_every(0.001);
+    "#
+    )
 }
