@@ -69,9 +69,10 @@ macro_rules! per_particle {
             }
 
             /// Gives back the room the arrays' growth left beyond their
-            /// entries.
+            /// entries (theirs and what is kept beside them).
             pub fn shrink_to_fit(&mut self) {
                 $( self.$field.shrink_to_fit(); )*
+                $($( self.$bfield.shrink_to_fit(); )*)?
             }
 
             /// Reorders every array so that new index `i` holds old entry

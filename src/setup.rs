@@ -135,7 +135,6 @@ pub fn particles(scene: &Scene) -> Particles {
     }
     // The arrays grew by doubling; a run keeps them at this size.
     ps.shrink_to_fit();
-    ps.solids.shrink_to_fit();
     ps
 }
 
