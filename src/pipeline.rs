@@ -719,8 +719,8 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
     let u_seen = f.vel_seen[a];
     // A body particle feels only fluid: solids touch through
     // `crate::contact` (docs/method.md §4).
-    let body_a = (f.kind[a] == Kind::Body) as i32 as f64;
-    let (u_seen_a, body_a) = (V4::splat(u_seen), F4::splat(body_a));
+    let is_body = f.kind[a] == Kind::Body;
+    let (u_seen_a, body_a) = (V4::splat(u_seen), F4::splat(is_body as i32 as f64));
     let mut sum = V4::default();
     let mut s = <T::Sum as Summed>::Lanes::default();
     nb.for_each_lanes(
@@ -732,14 +732,21 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
         #[inline(always)]
         |g| {
             // Every term below carries grad W: zero for a body particle's
-            // pair with a wall or body particle.
-            let keep = 1.0 - body_a * (1.0 - g.b.fluid(f.kind));
+            // pair with a wall or body particle. For any other particle
+            // keep is 1 exactly, and the kinds are not gathered (as in
+            // the pass that takes each pair once).
+            let grad = if is_body {
+                let keep = 1.0 - body_a * (1.0 - g.b.fluid(f.kind));
+                g.r_ab * (keep * g.g)
+            } else {
+                g.r_ab * g.g
+            };
             let p = Pair {
                 b: g.b,
                 r_ab: g.r_ab,
                 r2: g.r2,
                 u_ab: u_seen_a - g.b.gather(f.vel_seen),
-                grad: g.r_ab * (keep * g.g),
+                grad,
                 w: F4::splat(0.0),
                 inv_r2_eta2: g.inv_r2_eta2,
             };
