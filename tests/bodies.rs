@@ -7,6 +7,8 @@ mod common;
 use common::{column, scene_from};
 use splashdown::body::Shape;
 use splashdown::output::series;
+use splashdown::particles::{Kind, Particles};
+use splashdown::simulation::Simulation;
 use std::f64::consts::PI;
 
 /// With no fluid a body flies ballistically: the leapfrog is exact for a
@@ -57,6 +59,68 @@ fn a_body_without_fluid_falls_freely_and_keeps_its_spin() {
     );
     assert!(x2.iter().all(|&v| v == 3.0) && y2.iter().all(|&v| v == 0.0));
     assert!(w2.iter().all(|&v| v == -2.5));
+}
+
+/// A body particle feels only fluid (docs/method.md §4; solids touch
+/// through the contact): a body sliding down a tank's wall, with no water
+/// in the tank, gets no acceleration from the wall particles beside it,
+/// neither with each pair once nor with the gather over the full list,
+/// while it moves past them (viscosity on, so that an unmasked pair with a
+/// wall particle would pull on it) and the walls' own densities change.
+#[test]
+fn a_body_sliding_down_a_wall_feels_no_wall_particles() {
+    let dir = tempfile::tempdir().unwrap();
+    let dx: f64 = 0.01;
+    let scene = scene_from(
+        &format!(
+            r#"
+        spacing({dx});
+        sound_speed(20.0);
+        viscosity(1.0e-3);
+        gravity(0.0, -9.81);
+        tank(0.4, 0.6);
+        body(#{{ shape: "circle", radius: 0.05, x: 0.05 + 0.5 * {dx}, y: 0.3, density: 700.0,
+                vy: -1.0 }});
+        run_until(1.0);
+        "#
+        ),
+        dir.path(),
+    );
+    for each_pair_once in [true, false] {
+        let mut sim = Simulation::new(&scene).unwrap();
+        sim.set_each_pair_once(each_pair_once);
+        let of_kind = |ps: &Particles, kind: Kind| -> Vec<usize> {
+            (0..ps.len()).filter(|&i| ps.kind[i] == kind).collect()
+        };
+        // The body's outer layer stands about a spacing from the wall's
+        // face, 1.5 dx from its first layer: well within the kernel's
+        // reach (3.6 dx).
+        let ps = &sim.particles;
+        let nearest = (of_kind(ps, Kind::Body).iter())
+            .map(|&i| ps.pos[i].x)
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest < 1.1 * dx,
+            "the body stands {nearest} m off the wall"
+        );
+        for step in 0..200 {
+            sim.step(f64::INFINITY).unwrap();
+            let ps = &sim.particles;
+            for i in of_kind(ps, Kind::Body) {
+                assert_eq!(
+                    (ps.acc[i].x, ps.acc[i].y),
+                    (0.0, 0.0),
+                    "step {step}: a body particle accelerated by the walls \
+                     (each pair once: {each_pair_once})"
+                );
+            }
+        }
+        // It did pass them: the walls' densities felt it (DBC walls sum
+        // every neighbour in the continuity equation).
+        let (ps, rho0) = (&sim.particles, sim.pipeline.rho0);
+        let moved = (of_kind(ps, Kind::Wall).iter()).any(|&i| ps.rho[i] != rho0);
+        assert!(moved, "the walls' densities did not change");
+    }
 }
 
 /// The three layers of body particles tile the shell between the surface
