@@ -225,7 +225,9 @@ fn contiguous(c: &mut Criterion) {
         group.bench_function(BenchmarkId::new("list", n), |b| {
             b.iter(|| one.install(|| pl.continuity(&mut ps, black_box(&list))))
         });
-        let support2 = kernel.support().powi(2);
+        // A hair above the support squared, so that no group the kernel
+        // counts as inside (its own test, r^2 < 9 h^2) is left out.
+        let support2 = kernel.support().powi(2) * (1.0 + 1e-12);
         for (k, skip) in [
             (1, None),
             (2, None),
