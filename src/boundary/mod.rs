@@ -240,26 +240,23 @@ impl Boundary {
         {
             let ps: &Particles = ps;
             out.par_iter_mut().with_min_len(64).for_each(|(i, o)| {
+                // A wall or body particle (the entries hold no other);
+                // a body's moves with it.
                 let i = *i as usize;
-                *o = match (ps.kind[i], self.model_of(ps, i)) {
-                    (Kind::Fluid, _) | (_, Model::Dbc) => None,
-                    (kind, Model::Adami(slip)) => {
-                        let (a_w, u_w) = match kind {
-                            Kind::Body => {
-                                let m = &bodies[ps.body[i] as usize];
-                                (m.acceleration_at(&ps.pos[i]), ps.vel_half[i])
-                            }
-                            _ => (Vector::zeros(), Vector::zeros()),
+                let body = (ps.kind[i] == Kind::Body).then(|| &bodies[ps.body[i] as usize]);
+                *o = match self.model_of(ps, i) {
+                    Model::Dbc => None,
+                    Model::Adami(slip) => {
+                        let (a_w, u_w) = match body {
+                            Some(m) => (m.acceleration_at(&ps.pos[i]), ps.vel_half[i]),
+                            None => (Vector::zeros(), Vector::zeros()),
                         };
                         Some(adami::extrapolate(k, fluid, ps, grid, i, &a_w, &u_w, slip))
                     }
-                    (kind, Model::Mdbc) => {
-                        let ghost = match kind {
-                            Kind::Body => {
-                                let m = &bodies[ps.body[i] as usize];
-                                m.centre + m.rotate(&ps.ghost(i))
-                            }
-                            _ => ps.ghost(i),
+                    Model::Mdbc => {
+                        let ghost = match body {
+                            Some(m) => m.centre + m.rotate(&ps.ghost(i)),
+                            None => ps.ghost(i),
                         };
                         Some(mdbc::extrapolate(k, fluid, ps, grid, i, &ghost))
                     }
