@@ -503,7 +503,7 @@ fn sum_pairs<Q: Summed, T: PairTerm<Q>>(
     let mut q = Q::Lanes::default();
     let mut s = <T::Sum as Summed>::Lanes::default();
     nb.for_each_lanes(
-        own.a,
+        nb.of(own.a),
         f.pos,
         kernel,
         T::READS_INV_R2.then_some(eta2),
@@ -723,7 +723,7 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
     let mut sum = V4::default();
     let mut s = <T::Sum as Summed>::Lanes::default();
     nb.for_each_lanes(
-        a,
+        nb.of(a),
         f.pos,
         #[inline(always)]
         |r2| k.grad_factor_lanes::<P, LANES>(r2),

@@ -353,8 +353,22 @@ impl Neighbours {
         }
     }
 
-    /// As `for_each`, for a sum split in `LANES` partial sums: the
-    /// neighbours are taken `LANES` at a time, in list order, as a
+    /// The neighbours of a after it in the list's order: the b > a, since
+    /// each list is in increasing index order (the candidates' three row
+    /// ranges are, and follow each other). Over all a, each pair of the
+    /// list once.
+    #[inline(always)]
+    pub fn after(&self, a: usize) -> Row<'_> {
+        let l = self.row(a);
+        if self.after_only {
+            return l;
+        }
+        l.after_a()
+    }
+
+    /// As `for_each`, over `row` (a's whole row, `of(a)`, or its
+    /// neighbours b > a, `after(a)`), for a sum split in `LANES` partial
+    /// sums, in the form its block holds it: the neighbours are taken `LANES` at a time, in list order, as a
     /// `Group` (the group's j-th neighbour in lane j) with `g` (a kernel
     /// value or gradient factor of r^2, `Kernel::grad_factor_lanes`)
     /// computed for the group at once, and `f(group)` called; the last
@@ -373,55 +387,15 @@ impl Neighbours {
     #[inline(always)]
     pub fn for_each_lanes(
         &self,
-        a: usize,
-        pos: &[Vector],
-        g: impl Fn(&[f64; LANES]) -> [f64; LANES],
-        eta2: Option<f64>,
-        mut f: impl FnMut(&Group),
-    ) {
-        self.lanes_over(self.of(a), pos, &g, eta2, &mut f)
-    }
-
-    /// The neighbours of a after it in the list's order: the b > a, since
-    /// each list is in increasing index order (the candidates' three row
-    /// ranges are, and follow each other). Over all a, each pair of the
-    /// list once.
-    #[inline(always)]
-    pub fn after(&self, a: usize) -> Row<'_> {
-        let l = self.row(a);
-        if self.after_only {
-            return l;
-        }
-        l.after_a()
-    }
-
-    /// As `for_each_lanes`, over the neighbours b > a only.
-    #[inline(always)]
-    pub fn for_each_lanes_after(
-        &self,
-        a: usize,
-        pos: &[Vector],
-        g: impl Fn(&[f64; LANES]) -> [f64; LANES],
-        eta2: Option<f64>,
-        mut f: impl FnMut(&Group),
-    ) {
-        self.lanes_over(self.after(a), pos, &g, eta2, &mut f)
-    }
-
-    /// `for_each_lanes` over `row` (a's row or part of it), in the form
-    /// its block holds it.
-    #[inline(always)]
-    fn lanes_over<G: Fn(&[f64; LANES]) -> [f64; LANES], F: FnMut(&Group)>(
-        &self,
         row: Row<'_>,
         pos: &[Vector],
-        g: &G,
+        g: impl Fn(&[f64; LANES]) -> [f64; LANES],
         eta2: Option<f64>,
-        f: &mut F,
+        mut f: impl FnMut(&Group),
     ) {
         match row.entries {
-            RowEntries::Near(e) => self.lanes_of(row.a, e, pos, g, eta2, f),
-            RowEntries::Far(e) => self.lanes_of(row.a, e, pos, g, eta2, f),
+            RowEntries::Near(e) => self.lanes_of(row.a, e, pos, &g, eta2, &mut f),
+            RowEntries::Far(e) => self.lanes_of(row.a, e, pos, &g, eta2, &mut f),
         }
     }
 

@@ -151,8 +151,8 @@ fn pairs_once_of<Q: Scattered, T: PairTerm<Q>>(
         "a neighbour outside its row window"
     );
     let (mut qa, mut sa) = (Q::Lanes::default(), <T::Sum as Summed>::Lanes::default());
-    nb.for_each_lanes_after(
-        a,
+    nb.for_each_lanes(
+        nb.after(a),
         f.pos,
         #[inline(always)]
         |r2| (*kernel)(r2),
