@@ -42,7 +42,7 @@ use crate::dim::Vector;
 use crate::kernel::{CubicSpline, Gaussian, Kernel, KernelKind, QuinticSpline, WendlandC2};
 use crate::lanes::{Isa, Path, Scattered, Summed, F4, LANES, V4};
 use crate::model::Model;
-use crate::neighbours::{Indices, Neighbours};
+use crate::neighbours::{Group, Indices, Neighbours};
 use crate::particles::{Kind, Particles};
 use crate::physics::eos::Eos;
 use crate::physics::lans::Filtered;
@@ -657,20 +657,12 @@ fn momentum<P: Path, K: Kernel, T: PairTerm<Vector>>(
             |r2| k.grad_factor_lanes::<P, LANES>(r2),
             #[inline(always)]
             |own, g| {
-                // A body particle feels only fluid (as in
-                // `acceleration_of`): every term carries grad W, zero
-                // for a pair of which neither particle is fluid. A fluid
-                // particle's pairs all count, and its neighbours' kinds
-                // are not gathered (one branch per group, the same for
-                // all of a's groups: the momentum pass 7 % faster on the
-                // seed case at 1 cm and 15 % at 5 mm, the same bits).
                 let u_ab = V4::splat(f.vel_seen[own.a]) - g.b.gather(f.vel_seen);
-                let grad = if own.fluid == 1.0 {
-                    g.r_ab * g.g
-                } else {
-                    g.r_ab * (g.b.fluid(f.kind) * g.g)
-                };
-                (u_ab, grad, F4::splat(0.0))
+                (
+                    u_ab,
+                    momentum_grad(own.fluid == 1.0, g, f.kind),
+                    F4::splat(0.0),
+                )
             },
         );
         acc.par_iter_mut()
@@ -703,6 +695,23 @@ fn momentum<P: Path, K: Kernel, T: PairTerm<Vector>>(
     ps.acc = acc;
 }
 
+/// grad_a W_ab of a group of the momentum pass. A body particle feels
+/// only fluid (solids touch through `crate::contact`, docs/method.md §4):
+/// every term carries grad W, so a particle that is not fluid has its
+/// pairs with walls and bodies taken out by the neighbours' fluid flag. A
+/// fluid particle's pairs all count, and its neighbours' kinds are not
+/// gathered (one branch per group, the same for all of a's groups: the
+/// momentum pass 7 % faster on the seed case at 1 cm and 15 % at 5 mm
+/// than with the mask computed for every pair, the same bits).
+#[inline(always)]
+fn momentum_grad(fluid_a: bool, g: &Group, kind: &[Kind]) -> V4 {
+    if fluid_a {
+        g.r_ab * g.g
+    } else {
+        g.r_ab * (g.b.fluid(kind) * g.g)
+    }
+}
+
 /// du_a/dt: the momentum pass for one fluid or body particle: `sum_pairs`
 /// written out (through `sum_pairs` this pass measured 6 % slower on the
 /// seed case at dx = 10 mm, with the same bits).
@@ -716,10 +725,7 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
     a: usize,
 ) -> Vector {
     let own = own(f, f.p_rho2[a], a);
-    let u_seen = f.vel_seen[a];
-    // A body particle feels only fluid: solids touch through
-    // `crate::contact` (docs/method.md §4).
-    let (u_seen_a, is_body) = (V4::splat(u_seen), f.kind[a] == Kind::Body);
+    let (u_seen_a, fluid_a) = (V4::splat(f.vel_seen[a]), f.kind[a] == Kind::Fluid);
     let mut sum = V4::default();
     let mut s = <T::Sum as Summed>::Lanes::default();
     nb.for_each_lanes(
@@ -730,21 +736,12 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
         T::READS_INV_R2.then_some(eta2),
         #[inline(always)]
         |g| {
-            // Every term below carries grad W: zero for a body particle's
-            // pair with a wall or body particle. Any other particle's
-            // pairs all count, and the kinds are not gathered (as in the
-            // pass that takes each pair once).
-            let grad = if is_body {
-                g.r_ab * (g.b.fluid(f.kind) * g.g)
-            } else {
-                g.r_ab * g.g
-            };
             let p = Pair {
                 b: g.b,
                 r_ab: g.r_ab,
                 r2: g.r2,
                 u_ab: u_seen_a - g.b.gather(f.vel_seen),
-                grad,
+                grad: momentum_grad(fluid_a, g, f.kind),
                 w: F4::splat(0.0),
                 inv_r2_eta2: g.inv_r2_eta2,
             };
