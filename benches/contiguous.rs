@@ -131,19 +131,19 @@ impl ByCell {
 
 /// Four consecutive values from `v[i]` (in bounds by the padding).
 #[inline(always)]
-fn load(v: &[f64], i: usize) -> F4 {
+fn load<P: Path>(v: &[f64], i: usize) -> F4<P> {
     assert!(i + LANES <= v.len());
     // SAFETY: i + LANES <= v.len(), checked above.
-    F4(unsafe { *(v.as_ptr().add(i) as *const [f64; LANES]) })
+    F4::new(unsafe { *(v.as_ptr().add(i) as *const [f64; LANES]) })
 }
 
 /// Adds `d` to the four values from `v[i]`.
 #[inline(always)]
-fn add_to(v: &mut [f64], i: usize, d: F4) {
+fn add_to<P: Path>(v: &mut [f64], i: usize, d: F4<P>) {
     assert!(i + LANES <= v.len());
     // SAFETY: i + LANES <= v.len(), checked above.
     let s = unsafe { &mut *(v.as_mut_ptr().add(i) as *mut [f64; LANES]) };
-    *s = (F4(*s) + d).0;
+    *s = (F4::new(*s) + d).0;
 }
 
 /// drho of every entry of `c` (eq. 6, each pair once), into `drho`
@@ -164,7 +164,7 @@ fn continuity_by_cell<P: Path>(
             for a in c.cell_start[cell]..c.cell_start[cell + 1] {
                 c.ranges(a, cx, cy, &mut ranges);
                 let (xa, ya, ua, va, ma) = (c.x[a], c.y[a], c.u[a], c.v[a], c.m[a]);
-                let mut sum = F4::splat(0.0);
+                let mut sum = F4::<P>::splat(0.0);
                 for &(start, end) in &ranges {
                     let mut b = start;
                     while b < end {
@@ -177,7 +177,7 @@ fn continuity_by_cell<P: Path>(
                                 continue;
                             }
                         }
-                        let mut g = F4(kernel.grad_factor_lanes::<P, LANES>(&r2.0));
+                        let mut g = F4::<P>::new(kernel.grad_factor_lanes::<P, LANES>(&r2.0));
                         for j in (end - b).min(LANES)..LANES {
                             g.0[j] = 0.0;
                         }

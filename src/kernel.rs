@@ -4,7 +4,7 @@
 //! gradient used by every pair term is grad_a W_ab = (r_ab / r_ab) dW/dr
 //! (docs/method.md §1, notation).
 
-use crate::lanes::Path;
+use crate::lanes::{map_lanes, Path};
 use std::f64::consts::PI;
 
 /// A radial smoothing kernel of smoothing length `h`.
@@ -147,7 +147,12 @@ impl Gaussian {
     /// 1 inside the cut (r < 3h), 0 beyond (a multiplier, not a branch).
     #[inline(always)]
     fn inside(&self, r2: f64) -> f64 {
-        (r2 < Self::SUPPORT * Self::SUPPORT * self.h * self.h) as i32 as f64
+        (r2 < self.cut2()) as i32 as f64
+    }
+    /// The cut's r^2, (3h)^2 as 3 * 3 * h * h.
+    #[inline(always)]
+    fn cut2(&self) -> f64 {
+        Self::SUPPORT * Self::SUPPORT * self.h * self.h
     }
     /// exp(-r^2 / h^2) of `N` values.
     #[inline(always)]
@@ -180,31 +185,24 @@ impl Kernel for Gaussian {
     }
     #[inline(always)]
     fn grad_factor_sq(&self, r2: f64) -> f64 {
-        let inside = (r2 < Self::SUPPORT * Self::SUPPORT * self.h * self.h) as i32 as f64;
-        inside * (-2.0 * self.inv_h2) * self.norm * exp(-r2 * self.inv_h2)
+        self.inside(r2) * (-2.0 * self.inv_h2) * self.norm * exp(-r2 * self.inv_h2)
     }
     #[inline(always)]
     fn w_sq(&self, r2: f64) -> f64 {
-        let inside = (r2 < Self::SUPPORT * Self::SUPPORT * self.h * self.h) as i32 as f64;
-        inside * self.norm * exp(-r2 * self.inv_h2)
+        self.inside(r2) * self.norm * exp(-r2 * self.inv_h2)
     }
     #[inline(always)]
     fn grad_factor_lanes<P: Path, const N: usize>(&self, r2: &[f64; N]) -> [f64; N] {
+        // `grad_factor_sq`'s operations, lane by lane.
+        let (cut2, c) = (self.cut2(), -2.0 * self.inv_h2);
         let e = self.exp_lanes::<P, N>(r2);
-        let mut g = [0.0; N];
-        for j in 0..N {
-            g[j] = self.inside(r2[j]) * (-2.0 * self.inv_h2) * self.norm * e[j];
-        }
-        g
+        map_lanes::<P, N>(r2, &e, |r2, e| r2.below(cut2) * c * self.norm * e)
     }
     #[inline(always)]
     fn w_lanes<P: Path, const N: usize>(&self, r2: &[f64; N]) -> [f64; N] {
+        let cut2 = self.cut2();
         let e = self.exp_lanes::<P, N>(r2);
-        let mut w = [0.0; N];
-        for j in 0..N {
-            w[j] = self.inside(r2[j]) * self.norm * e[j];
-        }
-        w
+        map_lanes::<P, N>(r2, &e, |r2, e| r2.below(cut2) * self.norm * e)
     }
     fn h(&self) -> f64 {
         self.h

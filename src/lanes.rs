@@ -6,13 +6,22 @@
 //! [`F4`] and [`V4`], four numbers or vectors, one per neighbour, with
 //! each lane summing its own share of the neighbours ([`Summed`]); the
 //! lanes are added in a fixed order at the end. The lane types do, lane
-//! by lane, the very operations of the scalar code, so the compiler
-//! turns each into one vector instruction and each lane keeps the bits
-//! of scalar arithmetic. (Written as scalar pair functions called once
-//! per lane, the same passes were not vectorised by the compiler: the
+//! by lane, the very operations of the scalar code, so each lane keeps
+//! the bits of scalar arithmetic. (Written as scalar pair functions called
+//! once per lane, the same passes were not vectorised by the compiler: the
 //! continuity and momentum passes took 1.4 and 1.6 times as long at 40k
 //! particles, `benches/passes.rs`, most of the difference in bounds tests
 //! of the gathers, which `neighbours::Indices` now does once per array.)
+//!
+//! The lane types carry the path `P` they compute on ([`Path`]): its
+//! functions do their arithmetic, their comparisons and the transposes
+//! between four (x, y) vectors and lanes of x and of y. The portable path
+//! writes them lane by lane; the AVX2 path as one AVX2 instruction each,
+//! so that a pass's arithmetic stays in whole registers. (With the lane
+//! by lane code on both paths the compiler kept most of the momentum
+//! pass in pairs of lanes and single numbers: about 260 instructions per
+//! group of four pairs now against 330 then, and the pass 1.3-1.8 times
+//! as fast, `benches/passes.rs`; the same bits.)
 //!
 //! `Path::run` compiles the same per-particle code a second time with
 //! AVX2 enabled and calls that copy on a CPU that has it; without it, or
@@ -127,8 +136,25 @@ macro_rules! with_path {
 
 /// What differs between the paths: how a per-particle computation is
 /// compiled, and the lane-wise exponential (the same bits on both).
-pub trait Path: Copy + Send + Sync + 'static {
+pub trait Path: Copy + Send + Sync + Default + PartialEq + std::fmt::Debug + 'static {
     const ISA: Isa;
+    /// The lane-by-lane arithmetic of [`F4`] on this path: in each lane
+    /// the very IEEE operation the scalar code does on one f64. (Written
+    /// lane by lane for both paths, the compiler kept the momentum pass's
+    /// pair arithmetic in pairs of lanes and single numbers rather than
+    /// whole registers: 1.5 times as long at 40k particles,
+    /// `benches/passes.rs`.)
+    fn add(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES];
+    fn sub(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES];
+    fn mul(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES];
+    fn div(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES];
+    /// 1 in the lanes of `a` below `bound`, 0 in the others (and where a
+    /// lane is NaN), as `(a < bound) as i32 as f64` lane by lane.
+    fn below(a: [f64; LANES], bound: f64) -> [f64; LANES];
+    /// Four vectors as lanes: their x components and their y components.
+    fn to_lanes(v: [Vector; LANES]) -> ([f64; LANES], [f64; LANES]);
+    /// The four vectors whose components are the lanes `x` and `y`.
+    fn from_lanes(x: [f64; LANES], y: [f64; LANES]) -> [Vector; LANES];
     /// Runs `f` compiled for this path. `f` should be a closure marked
     /// `#[inline(always)]` around `#[inline(always)]` code: it is then
     /// inlined into the path's copy and compiled with its instructions.
@@ -139,11 +165,39 @@ pub trait Path: Copy + Send + Sync + 'static {
 }
 
 /// The target's baseline instructions.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Portable;
 
 impl Path for Portable {
     const ISA: Isa = Isa::Portable;
+    #[inline(always)]
+    fn add(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
+        std::array::from_fn(|j| a[j] + b[j])
+    }
+    #[inline(always)]
+    fn sub(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
+        std::array::from_fn(|j| a[j] - b[j])
+    }
+    #[inline(always)]
+    fn mul(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
+        std::array::from_fn(|j| a[j] * b[j])
+    }
+    #[inline(always)]
+    fn div(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
+        std::array::from_fn(|j| a[j] / b[j])
+    }
+    #[inline(always)]
+    fn below(a: [f64; LANES], bound: f64) -> [f64; LANES] {
+        a.map(|a| (a < bound) as i32 as f64)
+    }
+    #[inline(always)]
+    fn to_lanes(v: [Vector; LANES]) -> ([f64; LANES], [f64; LANES]) {
+        (v.map(|v| v.x), v.map(|v| v.y))
+    }
+    #[inline(always)]
+    fn from_lanes(x: [f64; LANES], y: [f64; LANES]) -> [Vector; LANES] {
+        std::array::from_fn(|j| Vector::new(x[j], y[j]))
+    }
     #[inline(always)]
     fn run<R>(f: impl FnOnce() -> R) -> R {
         f()
@@ -159,12 +213,42 @@ impl Path for Portable {
 }
 
 /// AVX2: four f64 per register.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Avx2;
 
 #[cfg(target_arch = "x86_64")]
 impl Path for Avx2 {
     const ISA: Isa = Isa::Avx2;
+    // SAFETY of the four below: as in `run`, this path runs only where
+    // AVX2 is.
+    #[inline(always)]
+    fn add(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
+        unsafe { avx2_op::add(a, b) }
+    }
+    #[inline(always)]
+    fn sub(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
+        unsafe { avx2_op::sub(a, b) }
+    }
+    #[inline(always)]
+    fn mul(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
+        unsafe { avx2_op::mul(a, b) }
+    }
+    #[inline(always)]
+    fn div(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
+        unsafe { avx2_op::div(a, b) }
+    }
+    #[inline(always)]
+    fn below(a: [f64; LANES], bound: f64) -> [f64; LANES] {
+        unsafe { avx2_op::below(a, bound) }
+    }
+    #[inline(always)]
+    fn to_lanes(v: [Vector; LANES]) -> ([f64; LANES], [f64; LANES]) {
+        unsafe { avx2_op::to_lanes(v) }
+    }
+    #[inline(always)]
+    fn from_lanes(x: [f64; LANES], y: [f64; LANES]) -> [Vector; LANES] {
+        unsafe { avx2_op::from_lanes(x, y) }
+    }
     #[inline(always)]
     fn run<R>(f: impl FnOnce() -> R) -> R {
         // SAFETY: `Isa::Avx2` is only chosen on a CPU found to have AVX2
@@ -183,6 +267,82 @@ impl Path for Avx2 {
 #[target_feature(enable = "avx2")]
 fn avx2<R>(f: impl FnOnce() -> R) -> R {
     f()
+}
+
+/// The operations of [`F4`] on the AVX2 path, one instruction each.
+#[cfg(target_arch = "x86_64")]
+mod avx2_op {
+    use super::LANES;
+    use crate::dim::Vector;
+    use std::arch::x86_64::*;
+    macro_rules! op {
+        ($name:ident, $intrinsic:ident) => {
+            #[target_feature(enable = "avx2")]
+            #[inline]
+            pub fn $name(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
+                let mut out = [0.0; LANES];
+                // SAFETY: each array holds the four f64 read or written
+                // (unaligned loads and store; the compiler keeps the
+                // lanes in registers between operations).
+                unsafe {
+                    let (a, b) = (_mm256_loadu_pd(a.as_ptr()), _mm256_loadu_pd(b.as_ptr()));
+                    _mm256_storeu_pd(out.as_mut_ptr(), $intrinsic(a, b));
+                }
+                out
+            }
+        };
+    }
+    op!(add, _mm256_add_pd);
+    op!(sub, _mm256_sub_pd);
+    op!(mul, _mm256_mul_pd);
+    op!(div, _mm256_div_pd);
+
+    /// 1.0 where a < bound (an ordered comparison: false for NaN), else 0.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub fn below(a: [f64; LANES], bound: f64) -> [f64; LANES] {
+        let mut out = [0.0; LANES];
+        // SAFETY: `a` and `out` hold four f64 each.
+        unsafe {
+            let lt =
+                _mm256_cmp_pd::<_CMP_LT_OQ>(_mm256_loadu_pd(a.as_ptr()), _mm256_set1_pd(bound));
+            _mm256_storeu_pd(out.as_mut_ptr(), _mm256_and_pd(lt, _mm256_set1_pd(1.0)));
+        }
+        out
+    }
+
+    /// Four (x, y) pairs to the lanes x0 x1 x2 x3 and y0 y1 y2 y3: two
+    /// registers of two pairs each, interleaved (no arithmetic).
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub fn to_lanes(v: [Vector; LANES]) -> ([f64; LANES], [f64; LANES]) {
+        let (mut x, mut y) = ([0.0; LANES], [0.0; LANES]);
+        // SAFETY: a `Vector` is two f64, x then y (nalgebra's column
+        // storage), so `v` is eight f64; `x` and `y` hold four each.
+        unsafe {
+            let p = v.as_ptr() as *const f64;
+            let t02 = _mm256_loadu2_m128d(p.add(4), p); // x0 y0 x2 y2
+            let t13 = _mm256_loadu2_m128d(p.add(6), p.add(2)); // x1 y1 x3 y3
+            _mm256_storeu_pd(x.as_mut_ptr(), _mm256_unpacklo_pd(t02, t13));
+            _mm256_storeu_pd(y.as_mut_ptr(), _mm256_unpackhi_pd(t02, t13));
+        }
+        (x, y)
+    }
+
+    /// The inverse of `to_lanes`.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub fn from_lanes(x: [f64; LANES], y: [f64; LANES]) -> [Vector; LANES] {
+        let mut v = [Vector::zeros(); LANES];
+        // SAFETY: as in `to_lanes`.
+        unsafe {
+            let (x, y) = (_mm256_loadu_pd(x.as_ptr()), _mm256_loadu_pd(y.as_ptr()));
+            let p = v.as_mut_ptr() as *mut f64;
+            _mm256_storeu2_m128d(p.add(4), p, _mm256_unpacklo_pd(x, y));
+            _mm256_storeu2_m128d(p.add(6), p.add(2), _mm256_unpackhi_pd(x, y));
+        }
+        v
+    }
 }
 
 /// `kernel::exp` on `N` values in `N / 4` AVX2 registers: the same
@@ -253,15 +413,17 @@ fn exp_avx2<const N: usize>(x: [f64; N]) -> [f64; N] {
 /// multiply-adds, no reordering), so each lane gets the bits the scalar
 /// arithmetic would: the type only tells the compiler that the four are
 /// independent, so that it keeps them in one vector register.
+///
+/// `P` is the path whose instructions do the arithmetic ([`Path`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C, align(32))]
-pub struct F4(pub [f64; LANES]);
+pub struct F4<P: Path>(pub [f64; LANES], pub std::marker::PhantomData<P>);
 
-/// Applies `$op` to lanes 0 to 3 (written out: the compiler turns four
-/// independent operations into one vector instruction).
+/// Applies `$op` to lanes 0 to 3, written out (for the operations
+/// `Path` leaves lane by lane on every path: negation, `min`, `from_fn`).
 macro_rules! lanewise {
     (|$j:ident| $op:expr) => {{
-        F4([
+        F4::new([
             {
                 let $j = 0;
                 $op
@@ -282,20 +444,31 @@ macro_rules! lanewise {
     }};
 }
 
-impl F4 {
+impl<P: Path> F4<P> {
+    /// The lanes `v`.
+    #[inline(always)]
+    pub fn new(v: [f64; LANES]) -> Self {
+        F4(v, std::marker::PhantomData)
+    }
     /// The same value in every lane.
     #[inline(always)]
-    pub fn splat(v: f64) -> F4 {
-        F4([v; LANES])
+    pub fn splat(v: f64) -> Self {
+        F4::new([v; LANES])
     }
     /// `f(j)` in lane j.
     #[inline(always)]
-    pub fn from_fn(f: impl Fn(usize) -> f64) -> F4 {
+    pub fn from_fn(f: impl Fn(usize) -> f64) -> Self {
         lanewise!(|j| f(j))
+    }
+    /// 1 in the lanes below `bound`, 0 in the others (a multiplier, not
+    /// a branch).
+    #[inline(always)]
+    pub fn below(self, bound: f64) -> Self {
+        F4::new(P::below(self.0, bound))
     }
     /// f64::min, lane by lane.
     #[inline(always)]
-    pub fn min(self, o: F4) -> F4 {
+    pub fn min(self, o: Self) -> Self {
         lanewise!(|j| self.0[j].min(o.0[j]))
     }
     /// The lanes added in lane order: ((l0 + l1) + l2) + l3.
@@ -308,30 +481,30 @@ impl F4 {
 
 macro_rules! f4_binary {
     ($tr:ident, $f:ident, $op:tt, $tra:ident, $fa:ident) => {
-        impl std::ops::$tr for F4 {
-            type Output = F4;
+        impl<P: Path> std::ops::$tr for F4<P> {
+            type Output = F4<P>;
             #[inline(always)]
-            fn $f(self, o: F4) -> F4 {
-                lanewise!(|j| self.0[j] $op o.0[j])
+            fn $f(self, o: F4<P>) -> F4<P> {
+                F4::new(P::$f(self.0, o.0))
             }
         }
-        impl std::ops::$tr<f64> for F4 {
-            type Output = F4;
+        impl<P: Path> std::ops::$tr<f64> for F4<P> {
+            type Output = F4<P>;
             #[inline(always)]
-            fn $f(self, o: f64) -> F4 {
-                lanewise!(|j| self.0[j] $op o)
+            fn $f(self, o: f64) -> F4<P> {
+                F4::new(P::$f(self.0, [o; LANES]))
             }
         }
-        impl std::ops::$tr<F4> for f64 {
-            type Output = F4;
+        impl<P: Path> std::ops::$tr<F4<P>> for f64 {
+            type Output = F4<P>;
             #[inline(always)]
-            fn $f(self, o: F4) -> F4 {
-                lanewise!(|j| self $op o.0[j])
+            fn $f(self, o: F4<P>) -> F4<P> {
+                F4::new(P::$f([self; LANES], o.0))
             }
         }
-        impl std::ops::$tra for F4 {
+        impl<P: Path> std::ops::$tra for F4<P> {
             #[inline(always)]
-            fn $fa(&mut self, o: F4) {
+            fn $fa(&mut self, o: F4<P>) {
                 *self = *self $op o;
             }
         }
@@ -342,10 +515,10 @@ f4_binary!(Sub, sub, -, SubAssign, sub_assign);
 f4_binary!(Mul, mul, *, MulAssign, mul_assign);
 f4_binary!(Div, div, /, DivAssign, div_assign);
 
-impl std::ops::Neg for F4 {
-    type Output = F4;
+impl<P: Path> std::ops::Neg for F4<P> {
+    type Output = F4<P>;
     #[inline(always)]
-    fn neg(self) -> F4 {
+    fn neg(self) -> F4<P> {
         lanewise!(|j| -self.0[j])
     }
 }
@@ -354,15 +527,15 @@ impl std::ops::Neg for F4 {
 /// The operations are those of `dim::Vector` (nalgebra's), component by
 /// component in the same order, so each lane gets its bits.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct V4 {
-    pub x: F4,
-    pub y: F4,
+pub struct V4<P: Path> {
+    pub x: F4<P>,
+    pub y: F4<P>,
 }
 
-impl V4 {
+impl<P: Path> V4<P> {
     /// The same vector in every lane.
     #[inline(always)]
-    pub fn splat(v: Vector) -> V4 {
+    pub fn splat(v: Vector) -> Self {
         V4 {
             x: F4::splat(v.x),
             y: F4::splat(v.y),
@@ -370,12 +543,12 @@ impl V4 {
     }
     /// The dot product, lane by lane (x x' + y y', as nalgebra's 2D dot).
     #[inline(always)]
-    pub fn dot(&self, o: &V4) -> F4 {
+    pub fn dot(&self, o: &Self) -> F4<P> {
         self.x * o.x + self.y * o.y
     }
     /// |v|^2, lane by lane.
     #[inline(always)]
-    pub fn norm_squared(&self) -> F4 {
+    pub fn norm_squared(&self) -> F4<P> {
         self.dot(self)
     }
     /// The lanes added in lane order, component by component.
@@ -385,10 +558,10 @@ impl V4 {
     }
 }
 
-impl std::ops::Add for V4 {
-    type Output = V4;
+impl<P: Path> std::ops::Add for V4<P> {
+    type Output = V4<P>;
     #[inline(always)]
-    fn add(self, o: V4) -> V4 {
+    fn add(self, o: V4<P>) -> V4<P> {
         V4 {
             x: self.x + o.x,
             y: self.y + o.y,
@@ -396,10 +569,10 @@ impl std::ops::Add for V4 {
     }
 }
 
-impl std::ops::Sub for V4 {
-    type Output = V4;
+impl<P: Path> std::ops::Sub for V4<P> {
+    type Output = V4<P>;
     #[inline(always)]
-    fn sub(self, o: V4) -> V4 {
+    fn sub(self, o: V4<P>) -> V4<P> {
         V4 {
             x: self.x - o.x,
             y: self.y - o.y,
@@ -407,18 +580,18 @@ impl std::ops::Sub for V4 {
     }
 }
 
-impl std::ops::AddAssign for V4 {
+impl<P: Path> std::ops::AddAssign for V4<P> {
     #[inline(always)]
-    fn add_assign(&mut self, o: V4) {
+    fn add_assign(&mut self, o: V4<P>) {
         *self = *self + o;
     }
 }
 
 /// A vector times a number in each lane.
-impl std::ops::Mul<F4> for V4 {
-    type Output = V4;
+impl<P: Path> std::ops::Mul<F4<P>> for V4<P> {
+    type Output = V4<P>;
     #[inline(always)]
-    fn mul(self, s: F4) -> V4 {
+    fn mul(self, s: F4<P>) -> V4<P> {
         V4 {
             x: self.x * s,
             y: self.y * s,
@@ -427,45 +600,63 @@ impl std::ops::Mul<F4> for V4 {
 }
 
 /// A vector times a number in each lane.
-impl std::ops::Mul<F4> for &V4 {
-    type Output = V4;
+impl<P: Path> std::ops::Mul<F4<P>> for &V4<P> {
+    type Output = V4<P>;
     #[inline(always)]
-    fn mul(self, s: F4) -> V4 {
+    fn mul(self, s: F4<P>) -> V4<P> {
         *self * s
     }
+}
+
+/// `f` on `a` and `b`, `LANES` values at a time as lanes (`N` a multiple
+/// of `LANES`).
+#[inline(always)]
+pub fn map_lanes<P: Path, const N: usize>(
+    a: &[f64; N],
+    b: &[f64; N],
+    f: impl Fn(F4<P>, F4<P>) -> F4<P>,
+) -> [f64; N] {
+    const { assert!(N.is_multiple_of(LANES)) };
+    let mut out = [0.0; N];
+    for i in (0..N).step_by(LANES) {
+        let lanes = |v: &[f64; N]| F4::<P>::new(std::array::from_fn(|j| v[i + j]));
+        out[i..i + LANES].copy_from_slice(&f(lanes(a), lanes(b)).0);
+    }
+    out
 }
 
 /// A per-particle value that a pass gathers for `LANES` neighbours at once
 /// (`neighbours::Indices::gather`), and the lanes it gathers into.
 pub trait Gather: Copy {
-    type Lanes;
+    type Lanes<P: Path>;
     /// The values of lanes 0 to 3, in lanes.
-    fn lanes(v: [Self; LANES]) -> Self::Lanes;
+    fn lanes<P: Path>(v: [Self; LANES]) -> Self::Lanes<P>;
 }
 
 impl Gather for f64 {
-    type Lanes = F4;
+    type Lanes<P: Path> = F4<P>;
     #[inline(always)]
-    fn lanes(v: [f64; LANES]) -> F4 {
-        F4(v)
+    fn lanes<P: Path>(v: [f64; LANES]) -> F4<P> {
+        F4::new(v)
     }
 }
 
 impl Gather for Vector {
-    type Lanes = V4;
+    type Lanes<P: Path> = V4<P>;
     #[inline(always)]
-    fn lanes(v: [Vector; LANES]) -> V4 {
+    fn lanes<P: Path>(v: [Vector; LANES]) -> V4<P> {
+        let (x, y) = P::to_lanes(v);
         V4 {
-            x: lanewise!(|j| v[j].x),
-            y: lanewise!(|j| v[j].y),
+            x: F4::new(x),
+            y: F4::new(y),
         }
     }
 }
 
 impl Gather for crate::particles::Kind {
-    type Lanes = [crate::particles::Kind; LANES];
+    type Lanes<P: Path> = [crate::particles::Kind; LANES];
     #[inline(always)]
-    fn lanes(v: [Self; LANES]) -> Self::Lanes {
+    fn lanes<P: Path>(v: [Self; LANES]) -> Self::Lanes<P> {
         v
     }
 }
@@ -475,29 +666,29 @@ impl Gather for crate::particles::Kind {
 /// the result does not depend on the thread count.
 pub trait Summed: Copy + Default {
     /// The partial sums, one per lane.
-    type Lanes: Copy + Default;
+    type Lanes<P: Path>: Copy + Default;
     /// The lanes' sums added in lane order.
-    fn total(l: &Self::Lanes) -> Self;
+    fn total<P: Path>(l: &Self::Lanes<P>) -> Self;
 }
 
 impl Summed for () {
-    type Lanes = ();
+    type Lanes<P: Path> = ();
     #[inline(always)]
-    fn total(_l: &()) {}
+    fn total<P: Path>(_l: &()) {}
 }
 
 impl Summed for f64 {
-    type Lanes = F4;
+    type Lanes<P: Path> = F4<P>;
     #[inline(always)]
-    fn total(l: &F4) -> f64 {
+    fn total<P: Path>(l: &F4<P>) -> f64 {
         l.total()
     }
 }
 
 impl Summed for Vector {
-    type Lanes = V4;
+    type Lanes<P: Path> = V4<P>;
     #[inline(always)]
-    fn total(l: &V4) -> Vector {
+    fn total<P: Path>(l: &V4<P>) -> Vector {
         l.total()
     }
 }
@@ -506,23 +697,25 @@ impl Summed for Vector {
 /// other particles' sweeps: one lane of the partial sums (b's share of a
 /// group of pairs) into a particle's slot, or a whole total.
 pub trait Scattered: Summed + Send + Sync {
-    /// Adds lane j of `l`.
-    fn add_lane(&mut self, l: &Self::Lanes, j: usize);
+    /// The lanes of `l` as values: lane j's is element j.
+    fn split<P: Path>(l: &Self::Lanes<P>) -> [Self; LANES];
     /// Adds `o`.
     fn add(&mut self, o: Self);
 }
 
 impl Scattered for () {
     #[inline(always)]
-    fn add_lane(&mut self, _l: &(), _j: usize) {}
+    fn split<P: Path>(_l: &()) -> [(); LANES] {
+        [(); LANES]
+    }
     #[inline(always)]
     fn add(&mut self, _o: ()) {}
 }
 
 impl Scattered for f64 {
     #[inline(always)]
-    fn add_lane(&mut self, l: &F4, j: usize) {
-        *self += l.0[j];
+    fn split<P: Path>(l: &F4<P>) -> [f64; LANES] {
+        l.0
     }
     #[inline(always)]
     fn add(&mut self, o: f64) {
@@ -532,9 +725,8 @@ impl Scattered for f64 {
 
 impl Scattered for Vector {
     #[inline(always)]
-    fn add_lane(&mut self, l: &V4, j: usize) {
-        self.x += l.x.0[j];
-        self.y += l.y.0[j];
+    fn split<P: Path>(l: &V4<P>) -> [Vector; LANES] {
+        P::from_lanes(l.x.0, l.y.0)
     }
     #[inline(always)]
     fn add(&mut self, o: Vector) {
@@ -544,9 +736,9 @@ impl Scattered for Vector {
 
 impl<A: Scattered, B: Scattered> Scattered for (A, B) {
     #[inline(always)]
-    fn add_lane(&mut self, l: &Self::Lanes, j: usize) {
-        self.0.add_lane(&l.0, j);
-        self.1.add_lane(&l.1, j);
+    fn split<P: Path>(l: &Self::Lanes<P>) -> [Self; LANES] {
+        let (a, b) = (A::split::<P>(&l.0), B::split::<P>(&l.1));
+        std::array::from_fn(|j| (a[j], b[j]))
     }
     #[inline(always)]
     fn add(&mut self, o: Self) {
@@ -556,9 +748,9 @@ impl<A: Scattered, B: Scattered> Scattered for (A, B) {
 }
 
 impl<A: Summed, B: Summed> Summed for (A, B) {
-    type Lanes = (A::Lanes, B::Lanes);
+    type Lanes<P: Path> = (A::Lanes<P>, B::Lanes<P>);
     #[inline(always)]
-    fn total(l: &Self::Lanes) -> Self {
-        (A::total(&l.0), B::total(&l.1))
+    fn total<P: Path>(l: &Self::Lanes<P>) -> Self {
+        (A::total::<P>(&l.0), B::total::<P>(&l.1))
     }
 }

@@ -470,7 +470,7 @@ fn density_rate_of<P: Path, K: Kernel, T: PairTerm<f64>>(
     a: usize,
 ) -> f64 {
     let own = own(f, 0.0, a);
-    sum_pairs(
+    sum_pairs::<P, _, _>(
         terms,
         f,
         &own,
@@ -491,18 +491,18 @@ fn density_rate_of<P: Path, K: Kernel, T: PairTerm<f64>>(
 /// W_ab, W_ab) of a group.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn sum_pairs<Q: Summed, T: PairTerm<Q>>(
+fn sum_pairs<P: Path, Q: Summed, T: PairTerm<Q>>(
     terms: &T,
     f: &Fields,
     own: &Own,
     nb: &Neighbours,
     eta2: f64,
     kernel: impl Fn(&[f64; LANES]) -> [f64; LANES],
-    pair: impl Fn(&Indices, V4, F4) -> (V4, V4, F4),
+    pair: impl Fn(&Indices<P>, V4<P>, F4<P>) -> (V4<P>, V4<P>, F4<P>),
 ) -> Q {
-    let mut q = Q::Lanes::default();
-    let mut s = <T::Sum as Summed>::Lanes::default();
-    nb.for_each_lanes(
+    let mut q = Q::Lanes::<P>::default();
+    let mut s = <T::Sum as Summed>::Lanes::<P>::default();
+    nb.for_each_lanes::<P>(
         nb.of(own.a),
         f.pos,
         kernel,
@@ -522,8 +522,8 @@ fn sum_pairs<Q: Summed, T: PairTerm<Q>>(
             terms.pair(f, own, &p, &mut q, &mut s);
         },
     );
-    let mut q = Q::total(&q);
-    terms.finish(f, own, &mut q, T::Sum::total(&s));
+    let mut q = Q::total::<P>(&q);
+    terms.finish(f, own, &mut q, T::Sum::total::<P>(&s));
     q
 }
 
@@ -606,7 +606,7 @@ fn filtered_of<P: Path, K: Kernel, T: PairTerm<Filtered>>(
     eta2: f64,
     a: usize,
 ) -> Filtered {
-    sum_pairs(
+    sum_pairs::<P, _, _>(
         terms,
         f,
         &own(f, 0.0, a),
@@ -704,7 +704,7 @@ fn momentum<P: Path, K: Kernel, T: PairTerm<Vector>>(
 /// momentum pass 7 % faster on the seed case at 1 cm and 15 % at 5 mm
 /// than with the mask computed for every pair, the same bits).
 #[inline(always)]
-fn momentum_grad(fluid_a: bool, g: &Group, kind: &[Kind]) -> V4 {
+fn momentum_grad<P: Path>(fluid_a: bool, g: &Group<P>, kind: &[Kind]) -> V4<P> {
     if fluid_a {
         g.r_ab * g.g
     } else {
@@ -727,8 +727,8 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
     let own = own(f, f.p_rho2[a], a);
     let (u_seen_a, fluid_a) = (V4::splat(f.vel_seen[a]), f.kind[a] == Kind::Fluid);
     let mut sum = V4::default();
-    let mut s = <T::Sum as Summed>::Lanes::default();
-    nb.for_each_lanes(
+    let mut s = <T::Sum as Summed>::Lanes::<P>::default();
+    nb.for_each_lanes::<P>(
         nb.of(a),
         f.pos,
         #[inline(always)]
@@ -749,6 +749,6 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
         },
     );
     let mut sum = sum.total();
-    terms.finish(f, &own, &mut sum, T::Sum::total(&s));
+    terms.finish(f, &own, &mut sum, T::Sum::total::<P>(&s));
     sum
 }

@@ -23,7 +23,7 @@ pub use grid::Grid;
 pub use rows::Row;
 
 use crate::dim::Vector;
-use crate::lanes::{Gather, F4, LANES, V4};
+use crate::lanes::{Gather, Path, F4, LANES, V4};
 use rows::{fill_rows, Block, Entries, Entry, RowEntries};
 
 /// The neighbours b of a group, one per lane, as a list gives them: each
@@ -31,13 +31,15 @@ use rows::{fill_rows, Block, Entries, Entry, RowEntries};
 /// that a per-particle array of that length is read at them without a
 /// test per lane (a test per lane cost the continuity and momentum passes
 /// 28 % and 32 % of their time, `benches/passes.rs`).
+/// `P` is the path the lanes compute on.
 #[derive(Clone, Copy, Debug)]
-pub struct Indices {
+pub struct Indices<P: Path> {
     b: [u32; LANES],
     bound: usize,
+    path: std::marker::PhantomData<P>,
 }
 
-impl Indices {
+impl<P: Path> Indices<P> {
     /// The neighbour of lane j.
     #[inline(always)]
     pub fn index(&self, j: usize) -> usize {
@@ -47,7 +49,7 @@ impl Indices {
     /// 1 in the lanes whose neighbour is a fluid particle, 0 in the
     /// others (a multiplier, not a branch).
     #[inline(always)]
-    pub fn fluid(&self, kind: &[crate::particles::Kind]) -> F4 {
+    pub fn fluid(&self, kind: &[crate::particles::Kind]) -> F4<P> {
         let kind = self.gather(kind);
         F4::from_fn(|j| (kind[j] == crate::particles::Kind::Fluid) as i32 as f64)
     }
@@ -55,7 +57,7 @@ impl Indices {
     /// v[b] of each lane's neighbour b, in lanes. `v` must hold a value
     /// for every particle of the list (it panics otherwise).
     #[inline(always)]
-    pub fn gather<G: Gather>(&self, v: &[G]) -> G::Lanes {
+    pub fn gather<G: Gather>(&self, v: &[G]) -> G::Lanes<P> {
         assert!(
             v.len() >= self.bound,
             "a per-particle array shorter than the list"
@@ -72,15 +74,15 @@ impl Indices {
 /// `LANES` neighbours b of a particle a, one per lane, as
 /// `Neighbours::for_each_lanes` gives them.
 #[derive(Clone, Copy, Debug)]
-pub struct Group {
-    pub b: Indices,
+pub struct Group<P: Path> {
+    pub b: Indices<P>,
     /// r_ab = x_a - x_b and r_ab^2.
-    pub r_ab: V4,
-    pub r2: F4,
+    pub r_ab: V4<P>,
+    pub r2: F4<P>,
     /// The kernel value or gradient factor the caller asked for.
-    pub g: F4,
+    pub g: F4<P>,
     /// 1 / (r_ab^2 + eta^2) if asked for, else zero.
-    pub inv_r2_eta2: F4,
+    pub inv_r2_eta2: F4<P>,
     /// How many of the lanes hold a neighbour (the rest pad the group).
     pub len: usize,
 }
@@ -90,7 +92,7 @@ pub struct Group {
 /// with `pos` holding at least `n` positions.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn group(
+fn group<P: Path>(
     xa: Vector,
     pos: &[Vector],
     n: usize,
@@ -98,28 +100,26 @@ fn group(
     len: usize,
     g: &impl Fn(&[f64; LANES]) -> [f64; LANES],
     eta2: Option<f64>,
-    f: &mut impl FnMut(&Group),
+    f: &mut impl FnMut(&Group<P>),
 ) {
-    // Scalar loads and differences, then lanes: the continuity and
-    // momentum passes measured 17 % and 20 % faster so than with the
-    // positions gathered into lanes first (`benches/passes.rs`).
-    let (mut rx, mut ry, mut r2) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-    for k in 0..LANES {
+    // The four positions as lanes of x and y (`Path::to_lanes`), then
+    // r_ab and r^2 in lanes.
+    let xb = std::array::from_fn(|k| {
         // SAFETY: c[k] < n <= pos.len() (the caller's contract).
-        let xb = unsafe { *pos.get_unchecked(c[k] as usize) };
-        rx[k] = xa.x - xb.x;
-        ry[k] = xa.y - xb.y;
-        r2[k] = rx[k] * rx[k] + ry[k] * ry[k];
-    }
-    let (b, r_ab, r2) = (
-        Indices { b: *c, bound: n },
-        V4 {
-            x: F4(rx),
-            y: F4(ry),
-        },
-        F4(r2),
-    );
-    let mut gv = F4(g(&r2.0));
+        unsafe { *pos.get_unchecked(c[k] as usize) }
+    });
+    let (bx, by) = P::to_lanes(xb);
+    let r_ab = V4 {
+        x: F4::splat(xa.x) - F4::new(bx),
+        y: F4::splat(xa.y) - F4::new(by),
+    };
+    let r2 = r_ab.x * r_ab.x + r_ab.y * r_ab.y;
+    let b = Indices {
+        b: *c,
+        bound: n,
+        path: std::marker::PhantomData,
+    };
+    let mut gv = F4::new(g(&r2.0));
     for v in &mut gv.0[len..] {
         *v = 0.0;
     }
@@ -385,13 +385,13 @@ impl Neighbours {
     /// With `eta2` given, the group also holds 1 / (r2 + eta2) (zero
     /// without).
     #[inline(always)]
-    pub fn for_each_lanes(
+    pub fn for_each_lanes<P: Path>(
         &self,
         row: Row<'_>,
         pos: &[Vector],
         g: impl Fn(&[f64; LANES]) -> [f64; LANES],
         eta2: Option<f64>,
-        mut f: impl FnMut(&Group),
+        mut f: impl FnMut(&Group<P>),
     ) {
         match row.entries {
             RowEntries::Near(e) => self.lanes_of(row.a, e, pos, &g, eta2, &mut f),
@@ -404,7 +404,7 @@ impl Neighbours {
     /// the shim of a reference to a closure, which the compiler does not
     /// always inline).
     #[inline(always)]
-    fn lanes_of<E: Entry, G: Fn(&[f64; LANES]) -> [f64; LANES], F: FnMut(&Group)>(
+    fn lanes_of<P: Path, E: Entry, G: Fn(&[f64; LANES]) -> [f64; LANES], F: FnMut(&Group<P>)>(
         &self,
         a: usize,
         list: &[E],

@@ -5,7 +5,7 @@
 
 use super::{Fields, Own, Pair, PairTerm, Shares};
 use crate::dim::Vector;
-use crate::lanes::{F4, V4};
+use crate::lanes::{Path, F4, V4};
 
 /// Monaghan's (1992) artificial viscosity summand, for each pair of a group,
 /// -m_b Pi_ab grad_a W_ab with
@@ -14,16 +14,16 @@ use crate::lanes::{F4, V4};
 /// particles (the min keeps the loop free of a branch).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub fn artificial_viscosity(
+pub fn artificial_viscosity<P: Path>(
     alpha_c_h: f64,
-    m_b: F4,
+    m_b: F4<P>,
     rho_a: f64,
-    rho_b: F4,
-    r_ab: &V4,
-    inv_r2_eta2: F4,
-    grad_w: &V4,
-    u_ab: &V4,
-) -> V4 {
+    rho_b: F4<P>,
+    r_ab: &V4<P>,
+    inv_r2_eta2: F4<P>,
+    grad_w: &V4<P>,
+    u_ab: &V4<P>,
+) -> V4<P> {
     let mu_ab = u_ab.dot(r_ab).min(F4::splat(0.0)) * inv_r2_eta2;
     let pi_ab = -alpha_c_h * mu_ab * 2.0 / (rho_a + rho_b);
     grad_w * (-m_b * pi_ab)
@@ -52,7 +52,7 @@ impl PairTerm<Vector> for ArtificialViscosity {
         out.push("artificial_viscosity");
     }
     #[inline(always)]
-    fn pair(&self, f: &Fields, a: &Own, p: &Pair, acc: &mut V4, _s: &mut ()) {
+    fn pair<P: Path>(&self, f: &Fields, a: &Own, p: &Pair<P>, acc: &mut V4<P>, _s: &mut ()) {
         let b = p.b;
         *acc += artificial_viscosity(
             self.alpha_c_h,
@@ -68,7 +68,7 @@ impl PairTerm<Vector> for ArtificialViscosity {
     /// Pi_ab is symmetric: b's summand is -m_a Pi_ab grad_b W_ba =
     /// m_a Pi_ab grad_a W_ab.
     #[inline(always)]
-    fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<Vector, ()>) {
+    fn mutual<P: Path>(&self, f: &Fields, a: &Own, p: &Pair<P>, sh: &mut Shares<P, Vector, ()>) {
         let b = p.b;
         let grad_pi = artificial_viscosity(
             self.alpha_c_h,

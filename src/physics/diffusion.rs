@@ -11,7 +11,7 @@
 
 use super::{Fields, Own, Pair, PairTerm, Shares};
 use crate::dim::Vector;
-use crate::lanes::{F4, V4};
+use crate::lanes::{Path, F4, V4};
 use crate::model::DiffusionScheme;
 
 /// The summand for each pair of a group, without delta h c: `hydro` is rho0/c^2 for
@@ -19,16 +19,16 @@ use crate::model::DiffusionScheme;
 /// 1 / (r_ab^2 + eta^2) of psi_ab.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub fn density_diffusion(
-    v_b: F4,
+pub fn density_diffusion<P: Path>(
+    v_b: F4<P>,
     rho_a: f64,
-    rho_b: F4,
+    rho_b: F4<P>,
     hydro: f64,
     g: &Vector,
-    r_ab: &V4,
-    inv_r2_eta2: F4,
-    grad_w: &V4,
-) -> F4 {
+    r_ab: &V4<P>,
+    inv_r2_eta2: F4<P>,
+    grad_w: &V4<P>,
+) -> F4<P> {
     let dynamic = (rho_a - rho_b) - hydro * V4::splat(*g).dot(r_ab);
     2.0 * v_b * dynamic * r_ab.dot(grad_w) * inv_r2_eta2
 }
@@ -71,7 +71,7 @@ impl PairTerm<f64> for DensityDiffusion {
         });
     }
     #[inline(always)]
-    fn pair(&self, f: &Fields, a: &Own, p: &Pair, _drho: &mut F4, diff: &mut F4) {
+    fn pair<P: Path>(&self, f: &Fields, a: &Own, p: &Pair<P>, _drho: &mut F4<P>, diff: &mut F4<P>) {
         let b = p.b;
         *diff += b.fluid(f.kind)
             * density_diffusion(
@@ -89,7 +89,7 @@ impl PairTerm<f64> for DensityDiffusion {
     /// hydrostatic part change sign, r_ba . grad_b W_ba = r_ab . grad_a
     /// W_ab, and V_a takes V_b's place; it counts if a is fluid.
     #[inline(always)]
-    fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<f64, f64>) {
+    fn mutual<P: Path>(&self, f: &Fields, a: &Own, p: &Pair<P>, sh: &mut Shares<P, f64, f64>) {
         let b = p.b;
         let one = density_diffusion(
             F4::splat(1.0),

@@ -4,7 +4,7 @@
 
 use super::{Fields, Own, Pair, PairTerm, Shares};
 use crate::dim::Vector;
-use crate::lanes::V4;
+use crate::lanes::{Path, V4};
 
 /// Gravity, g (m/s^2).
 #[derive(Clone, Copy, Debug)]
@@ -21,9 +21,16 @@ impl PairTerm<Vector> for Gravity {
         }
     }
     #[inline(always)]
-    fn pair(&self, _f: &Fields, _a: &Own, _p: &Pair, _acc: &mut V4, _s: &mut ()) {}
+    fn pair<P: Path>(&self, _f: &Fields, _a: &Own, _p: &Pair<P>, _acc: &mut V4<P>, _s: &mut ()) {}
     #[inline(always)]
-    fn mutual(&self, _f: &Fields, _a: &Own, _p: &Pair, _sh: &mut Shares<Vector, ()>) {}
+    fn mutual<P: Path>(
+        &self,
+        _f: &Fields,
+        _a: &Own,
+        _p: &Pair<P>,
+        _sh: &mut Shares<P, Vector, ()>,
+    ) {
+    }
     #[inline(always)]
     fn finish(&self, _f: &Fields, a: &Own, acc: &mut Vector, _s: ()) {
         if a.fluid == 1.0 {

@@ -14,13 +14,13 @@
 
 use super::{Fields, Own, Pair, PairTerm, Shares};
 use crate::dim::Vector;
-use crate::lanes::{Scattered, Summed, F4, V4};
+use crate::lanes::{Path, Scattered, Summed, F4, LANES, V4};
 use crate::model::{Advect, Lans, LansForm};
 
 /// The filter summand of eq. 15, for each pair of a group: V_b u_b W_ab,
 /// and the Shepard weight V_b W_ab.
 #[inline(always)]
-pub fn filter(v_b: F4, u_b: &V4, w: F4) -> (V4, F4) {
+pub fn filter<P: Path>(v_b: F4<P>, u_b: &V4<P>, w: F4<P>) -> (V4<P>, F4<P>) {
     let vw = v_b * w;
     (u_b * vw, vw)
 }
@@ -28,7 +28,7 @@ pub fn filter(v_b: F4, u_b: &V4, w: F4) -> (V4, F4) {
 /// The bracket of eq. 17 for a filtered velocity ubar seen from a particle
 /// moving at u_a: 1/2 |ubar|^2 - u_a . ubar, in each lane.
 #[inline(always)]
-pub fn bracket(u_a: &Vector, ubar: &V4) -> F4 {
+pub fn bracket<P: Path>(u_a: &Vector, ubar: &V4<P>) -> F4<P> {
     0.5 * ubar.norm_squared() - V4::splat(*u_a).dot(ubar)
 }
 
@@ -36,7 +36,7 @@ pub fn bracket(u_a: &Vector, ubar: &V4) -> F4 {
 /// and the summand of the gradient of one, V_b grad_a W_ab, that the
 /// difference form subtracts (times [..]_a).
 #[inline(always)]
-pub fn term(v_b: F4, u_a: &Vector, ubar_b: &V4, grad_w: &V4) -> (V4, V4) {
+pub fn term<P: Path>(v_b: F4<P>, u_a: &Vector, ubar_b: &V4<P>, grad_w: &V4<P>) -> (V4<P>, V4<P>) {
     let vg = grad_w * v_b;
     (vg * bracket(u_a, ubar_b), vg)
 }
@@ -56,17 +56,17 @@ pub struct Filtered {
 
 /// The sums of eq. 15 in lanes (`Filtered`'s partial sums).
 #[derive(Clone, Copy, Debug, Default)]
-pub struct FilteredLanes {
-    pub sum: V4,
-    pub weight: F4,
+pub struct FilteredLanes<P: Path> {
+    pub sum: V4<P>,
+    pub weight: F4<P>,
 }
 
 impl Summed for Filtered {
     /// The sums of eq. 15; ubar and the correction are set after the
     /// neighbour sum (`finish`).
-    type Lanes = FilteredLanes;
+    type Lanes<P: Path> = FilteredLanes<P>;
     #[inline(always)]
-    fn total(l: &FilteredLanes) -> Filtered {
+    fn total<P: Path>(l: &FilteredLanes<P>) -> Filtered {
         Filtered {
             sum: l.sum.total(),
             weight: l.weight.total(),
@@ -79,9 +79,13 @@ impl Scattered for Filtered {
     /// Adds lane j of the sums of eq. 15 (ubar and the correction are
     /// set after the neighbour sum).
     #[inline(always)]
-    fn add_lane(&mut self, l: &FilteredLanes, j: usize) {
-        self.sum.add_lane(&l.sum, j);
-        self.weight.add_lane(&l.weight, j);
+    fn split<P: Path>(l: &FilteredLanes<P>) -> [Filtered; LANES] {
+        let (sum, weight) = (Vector::split::<P>(&l.sum), f64::split::<P>(&l.weight));
+        std::array::from_fn(|j| Filtered {
+            sum: sum[j],
+            weight: weight[j],
+            ..Filtered::default()
+        })
     }
     #[inline(always)]
     fn add(&mut self, o: Filtered) {
@@ -125,7 +129,14 @@ impl PairTerm<Filtered> for Filter {
         }
     }
     #[inline(always)]
-    fn pair(&self, f: &Fields, _a: &Own, p: &Pair, q: &mut FilteredLanes, _s: &mut ()) {
+    fn pair<P: Path>(
+        &self,
+        f: &Fields,
+        _a: &Own,
+        p: &Pair<P>,
+        q: &mut FilteredLanes<P>,
+        _s: &mut (),
+    ) {
         let (su, sw) = filter(p.b.gather(f.volume), &p.b.gather(f.vel), p.w);
         q.sum += su;
         q.weight += sw;
@@ -133,7 +144,7 @@ impl PairTerm<Filtered> for Filter {
     /// W_ab = W_ba: a sums V_b u_b W_ab, b sums V_a u_a W_ab. (The self
     /// pair, which a list of each pair once leaves out, the pass adds.)
     #[inline(always)]
-    fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<Filtered, ()>) {
+    fn mutual<P: Path>(&self, f: &Fields, a: &Own, p: &Pair<P>, sh: &mut Shares<P, Filtered, ()>) {
         let (su, sw) = filter(p.b.gather(f.volume), &p.b.gather(f.vel), p.w);
         sh.q.sum += su;
         sh.q.weight += sw;
@@ -187,7 +198,14 @@ impl PairTerm<Vector> for LansTerm {
         }
     }
     #[inline(always)]
-    fn pair(&self, f: &Fields, a: &Own, p: &Pair, _acc: &mut V4, s: &mut (V4, V4)) {
+    fn pair<P: Path>(
+        &self,
+        f: &Fields,
+        a: &Own,
+        p: &Pair<P>,
+        _acc: &mut V4<P>,
+        s: &mut (V4<P>, V4<P>),
+    ) {
         let b = p.b;
         let (t, one) = term(b.gather(f.volume), &a.u, &b.gather(f.ubar), &p.grad);
         s.0 += t;
@@ -197,7 +215,13 @@ impl PairTerm<Vector> for LansTerm {
     /// V_a grad_b W_ba, with grad_b W_ba = -grad_a W_ab (docs/method.md
     /// eq. 1.6); b's own bracket is taken in its `finish`.
     #[inline(always)]
-    fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<Vector, (Vector, Vector)>) {
+    fn mutual<P: Path>(
+        &self,
+        f: &Fields,
+        a: &Own,
+        p: &Pair<P>,
+        sh: &mut Shares<P, Vector, (Vector, Vector)>,
+    ) {
         self.pair(f, a, p, sh.q, sh.s);
         let ubar_a = V4::splat(f.ubar[a.a]);
         let vg = p.grad * -F4::splat(f.volume[a.a]);
@@ -209,7 +233,7 @@ impl PairTerm<Vector> for LansTerm {
     fn finish(&self, f: &Fields, a: &Own, acc: &mut Vector, s: (Vector, Vector)) {
         let (lans_sum, grad_one) = s;
         // [..]_a: the bracket's lanes all hold particle a's.
-        let bracket_a = bracket(&a.u, &V4::splat(f.ubar[a.a])).0[0];
+        let bracket_a = bracket(&a.u, &V4::<crate::lanes::Portable>::splat(f.ubar[a.a])).0[0];
         *acc += lans_sum - grad_one * (self.difference * bracket_a);
     }
 }

@@ -24,7 +24,7 @@
 //! one line in `scheme.rs` where the scheme is assembled.
 
 use crate::dim::Vector;
-use crate::lanes::{Summed, F4, V4};
+use crate::lanes::{Path, Summed, F4, V4};
 use crate::neighbours::Indices;
 use crate::particles::Kind;
 
@@ -84,35 +84,35 @@ pub fn eta2(h: f64) -> f64 {
 /// one per lane (`crate::lanes`): a pair function computes its summand
 /// for the four at once, lane by lane.
 #[derive(Clone, Copy, Debug)]
-pub struct Pair {
+pub struct Pair<P: Path> {
     /// The neighbour b of each lane.
-    pub b: Indices,
+    pub b: Indices<P>,
     /// r_ab = r_a - r_b and its square.
-    pub r_ab: V4,
-    pub r2: F4,
+    pub r_ab: V4<P>,
+    pub r2: F4<P>,
     /// u_ab = u_a - u_b (in the momentum pass, with the velocities the
     /// viscous terms see, `Fields::vel_seen`).
-    pub u_ab: V4,
+    pub u_ab: V4<P>,
     /// grad_a W_ab (the momentum pass zeroes it for a body-body pair).
-    pub grad: V4,
+    pub grad: V4<P>,
     /// W_ab (the filter pass; zero in the others).
-    pub w: F4,
+    pub w: F4<P>,
     /// 1 / (r_ab^2 + eta^2), eta^2 = 0.01 h^2 (`eta2`), where one of the
     /// pass's terms reads it (`PairTerm::READS_INV_R2`; zero otherwise):
     /// computed for a group of neighbours at once, so that no term
     /// divides per pair.
-    pub inv_r2_eta2: F4,
+    pub inv_r2_eta2: F4<P>,
 }
 
 /// The partial sums of a pass that takes each pair once, for a group of
 /// pairs (a, b_j): a's (`q`, and `s` for the term's own sum, as `pair`
 /// adds to them) and the b's (`qb`, `sb`: lane j holds b_j's share), for
 /// `PairTerm::mutual` to add to.
-pub struct Shares<'s, Q: Summed, S: Summed> {
-    pub q: &'s mut Q::Lanes,
-    pub s: &'s mut S::Lanes,
-    pub qb: &'s mut Q::Lanes,
-    pub sb: &'s mut S::Lanes,
+pub struct Shares<'s, P: Path, Q: Summed, S: Summed> {
+    pub q: &'s mut Q::Lanes<P>,
+    pub s: &'s mut S::Lanes<P>,
+    pub qb: &'s mut Q::Lanes<P>,
+    pub sb: &'s mut S::Lanes<P>,
 }
 
 /// A term of a pass that accumulates a `Q` per particle (the density rate
@@ -133,13 +133,13 @@ pub trait PairTerm<Q: Summed>: Copy + Send + Sync {
     fn names(&self, out: &mut Vec<&'static str>);
     /// The summands of a group of pairs, each added to its lane of the
     /// partial sums.
-    fn pair(
+    fn pair<P: Path>(
         &self,
         f: &Fields,
         a: &Own,
-        p: &Pair,
-        q: &mut Q::Lanes,
-        s: &mut <Self::Sum as Summed>::Lanes,
+        p: &Pair<P>,
+        q: &mut Q::Lanes<P>,
+        s: &mut <Self::Sum as Summed>::Lanes<P>,
     );
     /// The summands of a group of pairs for both of their particles: a's,
     /// added to `sh.q` and `sh.s` as `pair` adds them, and each b's (the
@@ -147,7 +147,7 @@ pub trait PairTerm<Q: Summed>: Copy + Send + Sync {
     /// and a's read at `a.a`), added to its lane of `sh.qb` and `sh.sb`. A
     /// pass calls it only where `MUTUAL` holds.
     #[inline(always)]
-    fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<Q, Self::Sum>) {
+    fn mutual<P: Path>(&self, f: &Fields, a: &Own, p: &Pair<P>, sh: &mut Shares<P, Q, Self::Sum>) {
         let _ = (f, a, p, sh);
         unreachable!("a term without MUTUAL in a pass that takes each pair once")
     }
@@ -162,9 +162,17 @@ impl<Q: Summed> PairTerm<Q> for () {
     const MUTUAL: bool = true;
     fn names(&self, _out: &mut Vec<&'static str>) {}
     #[inline(always)]
-    fn pair(&self, _f: &Fields, _a: &Own, _p: &Pair, _q: &mut Q::Lanes, _s: &mut ()) {}
+    fn pair<P: Path>(
+        &self,
+        _f: &Fields,
+        _a: &Own,
+        _p: &Pair<P>,
+        _q: &mut Q::Lanes<P>,
+        _s: &mut (),
+    ) {
+    }
     #[inline(always)]
-    fn mutual(&self, _f: &Fields, _a: &Own, _p: &Pair, _sh: &mut Shares<Q, ()>) {}
+    fn mutual<P: Path>(&self, _f: &Fields, _a: &Own, _p: &Pair<P>, _sh: &mut Shares<P, Q, ()>) {}
 }
 
 /// Two terms, in order: A's summand is added before B's, A finishes first.
@@ -178,19 +186,19 @@ impl<Q: Summed, A: PairTerm<Q>, B: PairTerm<Q>> PairTerm<Q> for (A, B) {
         self.1.names(out);
     }
     #[inline(always)]
-    fn pair(
+    fn pair<P: Path>(
         &self,
         f: &Fields,
         a: &Own,
-        p: &Pair,
-        q: &mut Q::Lanes,
-        s: &mut <Self::Sum as Summed>::Lanes,
+        p: &Pair<P>,
+        q: &mut Q::Lanes<P>,
+        s: &mut <Self::Sum as Summed>::Lanes<P>,
     ) {
         self.0.pair(f, a, p, q, &mut s.0);
         self.1.pair(f, a, p, q, &mut s.1);
     }
     #[inline(always)]
-    fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<Q, Self::Sum>) {
+    fn mutual<P: Path>(&self, f: &Fields, a: &Own, p: &Pair<P>, sh: &mut Shares<P, Q, Self::Sum>) {
         let (s, sb) = (&mut *sh.s, &mut *sh.sb);
         let (q, qb) = (&mut *sh.q, &mut *sh.qb);
         self.0.mutual(

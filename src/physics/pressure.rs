@@ -5,13 +5,13 @@
 
 use super::{Fields, Own, Pair, PairTerm, Shares};
 use crate::dim::Vector;
-use crate::lanes::{F4, V4};
+use crate::lanes::{Path, F4, V4};
 
 /// The pressure summand of eq. 7, for each pair of a group:
 /// -m_b (P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab. `pa_rho2` and `pb_rho2`
 /// are P/rho^2 of each particle.
 #[inline(always)]
-pub fn pressure(m_b: F4, pa_rho2: f64, pb_rho2: F4, grad_w: &V4) -> V4 {
+pub fn pressure<P: Path>(m_b: F4<P>, pa_rho2: f64, pb_rho2: F4<P>, grad_w: &V4<P>) -> V4<P> {
     grad_w * (-m_b * (pa_rho2 + pb_rho2))
 }
 
@@ -26,14 +26,14 @@ impl PairTerm<Vector> for Pressure {
         out.push("pressure");
     }
     #[inline(always)]
-    fn pair(&self, f: &Fields, a: &Own, p: &Pair, acc: &mut V4, _s: &mut ()) {
+    fn pair<P: Path>(&self, f: &Fields, a: &Own, p: &Pair<P>, acc: &mut V4<P>, _s: &mut ()) {
         let (m_b, pb_rho2) = (p.b.gather(f.mass), p.b.gather(f.p_rho2));
         *acc += pressure(m_b, a.p_rho2, pb_rho2, &p.grad);
     }
     /// b's summand is -m_a (P_b/rho_b^2 + P_a/rho_a^2) grad_b W_ba, with
     /// grad_b W_ba = -grad_a W_ab (docs/method.md eq. 1.6).
     #[inline(always)]
-    fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<Vector, ()>) {
+    fn mutual<P: Path>(&self, f: &Fields, a: &Own, p: &Pair<P>, sh: &mut Shares<P, Vector, ()>) {
         let grad_p = p.grad * (a.p_rho2 + p.b.gather(f.p_rho2));
         *sh.q += grad_p * -p.b.gather(f.mass);
         *sh.qb += grad_p * F4::splat(f.mass[a.a]);

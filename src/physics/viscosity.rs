@@ -5,22 +5,22 @@
 
 use super::{Fields, Own, Pair, PairTerm, Shares};
 use crate::dim::Vector;
-use crate::lanes::{F4, V4};
+use crate::lanes::{Path, F4, V4};
 
 /// The viscous summand of eq. 7, for each pair of a group,
 /// 2 mu m_b (r_ab . grad_a W_ab) / (rho_a rho_b (r_ab^2 + eta^2)) u_ab,
 /// written with V_b = m_b / rho_b, 1 / rho_a and 1 / (r_ab^2 + eta^2),
 /// eta^2 = 0.01 h^2 keeping it finite as r_ab -> 0.
 #[inline(always)]
-pub fn viscosity(
+pub fn viscosity<P: Path>(
     mu: f64,
-    v_b: F4,
+    v_b: F4<P>,
     inv_rho_a: f64,
-    r_ab: &V4,
-    inv_r2_eta2: F4,
-    grad_w: &V4,
-    u_ab: &V4,
-) -> V4 {
+    r_ab: &V4<P>,
+    inv_r2_eta2: F4<P>,
+    grad_w: &V4<P>,
+    u_ab: &V4<P>,
+) -> V4<P> {
     u_ab * (2.0 * mu * v_b * r_ab.dot(grad_w) * inv_r2_eta2 * inv_rho_a)
 }
 
@@ -47,7 +47,7 @@ impl PairTerm<Vector> for Viscosity {
         out.push("viscosity");
     }
     #[inline(always)]
-    fn pair(&self, f: &Fields, a: &Own, p: &Pair, acc: &mut V4, _s: &mut ()) {
+    fn pair<P: Path>(&self, f: &Fields, a: &Own, p: &Pair<P>, acc: &mut V4<P>, _s: &mut ()) {
         *acc += viscosity(
             self.mu,
             p.b.gather(f.volume),
@@ -62,7 +62,7 @@ impl PairTerm<Vector> for Viscosity {
     /// r_ba . grad_b W_ba = r_ab . grad_a W_ab, and m_a / (rho_a rho_b) in
     /// place of m_b / (rho_a rho_b) (docs/method.md eq. 1.6).
     #[inline(always)]
-    fn mutual(&self, f: &Fields, a: &Own, p: &Pair, sh: &mut Shares<Vector, ()>) {
+    fn mutual<P: Path>(&self, f: &Fields, a: &Own, p: &Pair<P>, sh: &mut Shares<P, Vector, ()>) {
         let common = 2.0 * self.mu * p.r_ab.dot(&p.grad) * p.inv_r2_eta2;
         *sh.q += p.u_ab * (common * p.b.gather(f.volume) * a.inv_rho);
         let inv_rho_b = F4::splat(1.0) / p.b.gather(f.rho);

@@ -9,12 +9,12 @@
 use super::lans::FilteredLanes;
 use super::{Fields, Own, Pair, PairTerm, Shares};
 use crate::dim::Vector;
-use crate::lanes::{F4, V4};
+use crate::lanes::{Path, F4, V4};
 
 /// XSPH summand for each pair of a group, without its epsilon:
 /// m_b / rho_bar_ab (u_b - u_a) W_ab, rho_bar_ab = (rho_a + rho_b)/2.
 #[inline(always)]
-pub fn xsph(m_b: F4, rho_a: F4, rho_b: F4, u_ba: &V4, w: F4) -> V4 {
+pub fn xsph<P: Path>(m_b: F4<P>, rho_a: F4<P>, rho_b: F4<P>, u_ba: &V4<P>, w: F4<P>) -> V4<P> {
     u_ba * (2.0 * m_b * w / (rho_a + rho_b))
 }
 
@@ -31,7 +31,14 @@ impl PairTerm<super::lans::Filtered> for Xsph {
         out.push("xsph");
     }
     #[inline(always)]
-    fn pair(&self, f: &Fields, a: &Own, p: &Pair, _q: &mut FilteredLanes, s: &mut V4) {
+    fn pair<P: Path>(
+        &self,
+        f: &Fields,
+        a: &Own,
+        p: &Pair<P>,
+        _q: &mut FilteredLanes<P>,
+        s: &mut V4<P>,
+    ) {
         let b = p.b;
         let u_ba = b.gather(f.vel) - V4::splat(a.u);
         *s += xsph(
@@ -45,12 +52,12 @@ impl PairTerm<super::lans::Filtered> for Xsph {
     /// a sums m_b / rho_bar_ab (u_b - u_a) W_ab, b sums m_a / rho_bar_ab
     /// (u_a - u_b) W_ab (rho_bar_ab = rho_bar_ba; the self pair adds zero).
     #[inline(always)]
-    fn mutual(
+    fn mutual<P: Path>(
         &self,
         f: &Fields,
         a: &Own,
-        p: &Pair,
-        sh: &mut Shares<super::lans::Filtered, Vector>,
+        p: &Pair<P>,
+        sh: &mut Shares<P, super::lans::Filtered, Vector>,
     ) {
         let b = p.b;
         let (u_b, rho_b) = (b.gather(f.vel), b.gather(f.rho));

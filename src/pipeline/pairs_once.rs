@@ -69,7 +69,7 @@ pub(super) fn sum_each_pair_once<P: Path, Q: Scattered, T: PairTerm<Q>>(
     s: &mut Vec<T::Sum>,
     own: impl Fn(usize) -> Own + Sync,
     kernel: impl Fn(&[f64; LANES]) -> [f64; LANES] + Sync,
-    pair: impl Fn(&Own, &Group) -> (V4, V4, F4) + Sync,
+    pair: impl Fn(&Own, &Group<P>) -> (V4<P>, V4<P>, F4<P>) + Sync,
 ) where
     T::Sum: Scattered,
 {
@@ -89,7 +89,18 @@ pub(super) fn sum_each_pair_once<P: Path, Q: Scattered, T: PairTerm<Q>>(
                 #[inline(always)]
                 || {
                     for a in base..end {
-                        pairs_once_of(terms, f, nb, eta2, &own(a), base, q, s, &kernel, &pair);
+                        pairs_once_of::<P, _, _>(
+                            terms,
+                            f,
+                            nb,
+                            eta2,
+                            &own(a),
+                            base,
+                            q,
+                            s,
+                            &kernel,
+                            &pair,
+                        );
                     }
                 },
             )
@@ -128,7 +139,7 @@ fn row_windows<'v, T>(
 /// the window that starts at particle `base`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pairs_once_of<Q: Scattered, T: PairTerm<Q>>(
+fn pairs_once_of<P: Path, Q: Scattered, T: PairTerm<Q>>(
     terms: &T,
     f: &Fields,
     nb: &Neighbours,
@@ -138,7 +149,7 @@ fn pairs_once_of<Q: Scattered, T: PairTerm<Q>>(
     q: &mut [Q],
     s: &mut [T::Sum],
     kernel: &impl Fn(&[f64; LANES]) -> [f64; LANES],
-    pair: &impl Fn(&Own, &Group) -> (V4, V4, F4),
+    pair: &impl Fn(&Own, &Group<P>) -> (V4<P>, V4<P>, F4<P>),
 ) where
     T::Sum: Scattered,
 {
@@ -150,8 +161,11 @@ fn pairs_once_of<Q: Scattered, T: PairTerm<Q>>(
         base <= a && last < base + q.len() && q.len() == s.len(),
         "a neighbour outside its row window"
     );
-    let (mut qa, mut sa) = (Q::Lanes::default(), <T::Sum as Summed>::Lanes::default());
-    nb.for_each_lanes(
+    let (mut qa, mut sa) = (
+        Q::Lanes::<P>::default(),
+        <T::Sum as Summed>::Lanes::<P>::default(),
+    );
+    nb.for_each_lanes::<P>(
         nb.after(a),
         f.pos,
         #[inline(always)]
@@ -169,7 +183,10 @@ fn pairs_once_of<Q: Scattered, T: PairTerm<Q>>(
                 w,
                 inv_r2_eta2: g.inv_r2_eta2,
             };
-            let (mut qb, mut sb) = (Q::Lanes::default(), <T::Sum as Summed>::Lanes::default());
+            let (mut qb, mut sb) = (
+                Q::Lanes::<P>::default(),
+                <T::Sum as Summed>::Lanes::<P>::default(),
+            );
             let mut sh = Shares {
                 q: &mut qa,
                 s: &mut sa,
@@ -177,16 +194,17 @@ fn pairs_once_of<Q: Scattered, T: PairTerm<Q>>(
                 sb: &mut sb,
             };
             terms.mutual(f, own, &p, &mut sh);
+            let (qb, sb) = (Q::split::<P>(&qb), T::Sum::split::<P>(&sb));
             for j in 0..g.len {
                 let i = g.b.index(j) - base;
                 // SAFETY: i < q.len() = s.len() (asserted above: b <= last).
                 unsafe {
-                    q.get_unchecked_mut(i).add_lane(&qb, j);
-                    s.get_unchecked_mut(i).add_lane(&sb, j);
+                    q.get_unchecked_mut(i).add(qb[j]);
+                    s.get_unchecked_mut(i).add(sb[j]);
                 }
             }
         },
     );
-    q[a - base].add(Q::total(&qa));
-    s[a - base].add(T::Sum::total(&sa));
+    q[a - base].add(Q::total::<P>(&qa));
+    s[a - base].add(T::Sum::total::<P>(&sa));
 }
