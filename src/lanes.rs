@@ -168,24 +168,19 @@ pub trait Path: Copy + Send + Sync + Default + PartialEq + std::fmt::Debug + 'st
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Portable;
 
+// The four operations, lane by lane.
+macro_rules! lane_by_lane {
+    ($($name:ident $op:tt),*) => {$(
+        #[inline(always)]
+        fn $name(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
+            std::array::from_fn(|j| a[j] $op b[j])
+        }
+    )*};
+}
+
 impl Path for Portable {
     const ISA: Isa = Isa::Portable;
-    #[inline(always)]
-    fn add(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
-        std::array::from_fn(|j| a[j] + b[j])
-    }
-    #[inline(always)]
-    fn sub(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
-        std::array::from_fn(|j| a[j] - b[j])
-    }
-    #[inline(always)]
-    fn mul(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
-        std::array::from_fn(|j| a[j] * b[j])
-    }
-    #[inline(always)]
-    fn div(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
-        std::array::from_fn(|j| a[j] / b[j])
-    }
+    lane_by_lane!(add +, sub -, mul *, div /);
     #[inline(always)]
     fn below(a: [f64; LANES], bound: f64) -> [f64; LANES] {
         a.map(|a| (a < bound) as i32 as f64)
@@ -216,38 +211,30 @@ impl Path for Portable {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Avx2;
 
+// Each lane function as a call of `avx2_op`'s, one AVX2 instruction
+// or a few.
+#[cfg(target_arch = "x86_64")]
+macro_rules! avx2_calls {
+    ($(fn $name:ident($($arg:ident: $ty:ty),*) -> $out:ty;)*) => {$(
+        #[inline(always)]
+        fn $name($($arg: $ty),*) -> $out {
+            // SAFETY: as in `run`: this path runs only where AVX2 is.
+            unsafe { avx2_op::$name($($arg),*) }
+        }
+    )*};
+}
+
 #[cfg(target_arch = "x86_64")]
 impl Path for Avx2 {
     const ISA: Isa = Isa::Avx2;
-    // SAFETY of the four below: as in `run`, this path runs only where
-    // AVX2 is.
-    #[inline(always)]
-    fn add(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
-        unsafe { avx2_op::add(a, b) }
-    }
-    #[inline(always)]
-    fn sub(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
-        unsafe { avx2_op::sub(a, b) }
-    }
-    #[inline(always)]
-    fn mul(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
-        unsafe { avx2_op::mul(a, b) }
-    }
-    #[inline(always)]
-    fn div(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES] {
-        unsafe { avx2_op::div(a, b) }
-    }
-    #[inline(always)]
-    fn below(a: [f64; LANES], bound: f64) -> [f64; LANES] {
-        unsafe { avx2_op::below(a, bound) }
-    }
-    #[inline(always)]
-    fn to_lanes(v: [Vector; LANES]) -> ([f64; LANES], [f64; LANES]) {
-        unsafe { avx2_op::to_lanes(v) }
-    }
-    #[inline(always)]
-    fn from_lanes(x: [f64; LANES], y: [f64; LANES]) -> [Vector; LANES] {
-        unsafe { avx2_op::from_lanes(x, y) }
+    avx2_calls! {
+        fn add(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES];
+        fn sub(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES];
+        fn mul(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES];
+        fn div(a: [f64; LANES], b: [f64; LANES]) -> [f64; LANES];
+        fn below(a: [f64; LANES], bound: f64) -> [f64; LANES];
+        fn to_lanes(v: [Vector; LANES]) -> ([f64; LANES], [f64; LANES]);
+        fn from_lanes(x: [f64; LANES], y: [f64; LANES]) -> [Vector; LANES];
     }
     #[inline(always)]
     fn run<R>(f: impl FnOnce() -> R) -> R {
