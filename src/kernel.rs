@@ -131,14 +131,23 @@ pub struct Gaussian {
     h: f64,
     inv_h2: f64,
     norm: f64,
+    /// The cut's r^2, (3h)^2 as 3 * 3 * h * h.
+    cut2: f64,
+    /// The factor of e^(-r^2/h^2) in dW/dr / r: -2/h^2 times the
+    /// normalisation. (Formed once here, not in every group of a pass;
+    /// the product with the cut's 0 or 1 is the same either way.)
+    grad_coef: f64,
 }
 
 impl Gaussian {
     pub fn new(h: f64) -> Self {
+        let (inv_h2, norm) = (1.0 / (h * h), 1.0 / (PI * h * h));
         Gaussian {
             h,
-            inv_h2: 1.0 / (h * h),
-            norm: 1.0 / (PI * h * h),
+            inv_h2,
+            norm,
+            cut2: Self::SUPPORT * Self::SUPPORT * h * h,
+            grad_coef: -2.0 * inv_h2 * norm,
         }
     }
 }
@@ -147,12 +156,7 @@ impl Gaussian {
     /// 1 inside the cut (r < 3h), 0 beyond (a multiplier, not a branch).
     #[inline(always)]
     fn inside(&self, r2: f64) -> f64 {
-        (r2 < self.cut2()) as i32 as f64
-    }
-    /// The cut's r^2, (3h)^2 as 3 * 3 * h * h.
-    #[inline(always)]
-    fn cut2(&self) -> f64 {
-        Self::SUPPORT * Self::SUPPORT * self.h * self.h
+        (r2 < self.cut2) as i32 as f64
     }
     /// exp(-r^2 / h^2) of `N` values.
     #[inline(always)]
@@ -185,7 +189,7 @@ impl Kernel for Gaussian {
     }
     #[inline(always)]
     fn grad_factor_sq(&self, r2: f64) -> f64 {
-        self.inside(r2) * (-2.0 * self.inv_h2) * self.norm * exp(-r2 * self.inv_h2)
+        self.inside(r2) * self.grad_coef * exp(-r2 * self.inv_h2)
     }
     #[inline(always)]
     fn w_sq(&self, r2: f64) -> f64 {
@@ -194,15 +198,13 @@ impl Kernel for Gaussian {
     #[inline(always)]
     fn grad_factor_lanes<P: Path, const N: usize>(&self, r2: &[f64; N]) -> [f64; N] {
         // `grad_factor_sq`'s operations, lane by lane.
-        let (cut2, c) = (self.cut2(), -2.0 * self.inv_h2);
         let e = self.exp_lanes::<P, N>(r2);
-        map_lanes::<P, N>(r2, &e, |r2, e| r2.below(cut2) * c * self.norm * e)
+        map_lanes::<P, N>(r2, &e, |r2, e| r2.below(self.cut2) * self.grad_coef * e)
     }
     #[inline(always)]
     fn w_lanes<P: Path, const N: usize>(&self, r2: &[f64; N]) -> [f64; N] {
-        let cut2 = self.cut2();
         let e = self.exp_lanes::<P, N>(r2);
-        map_lanes::<P, N>(r2, &e, |r2, e| r2.below(cut2) * self.norm * e)
+        map_lanes::<P, N>(r2, &e, |r2, e| r2.below(self.cut2) * self.norm * e)
     }
     fn h(&self) -> f64 {
         self.h

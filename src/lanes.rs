@@ -332,12 +332,52 @@ mod avx2_op {
     }
 }
 
+/// `kernel::exp`'s constants, each four times (one AVX2 register).
+#[cfg(target_arch = "x86_64")]
+#[repr(C, align(32))]
+struct ExpSplats {
+    clamp: [[f64; LANES]; 2],
+    log2_e: [f64; LANES],
+    shift: [f64; LANES],
+    ln2_hi: [f64; LANES],
+    ln2_lo: [f64; LANES],
+    taylor: [[f64; LANES]; 14],
+}
+
+#[cfg(target_arch = "x86_64")]
+static EXP_SPLATS: ExpSplats = {
+    use crate::kernel::exp_constants::*;
+    let mut taylor = [[0.0; LANES]; 14];
+    let mut i = 0;
+    while i < 14 {
+        taylor[i] = [TAYLOR[i]; LANES];
+        i += 1;
+    }
+    ExpSplats {
+        clamp: [[-700.0; LANES], [700.0; LANES]],
+        log2_e: [std::f64::consts::LOG2_E; LANES],
+        shift: [SHIFT; LANES],
+        ln2_hi: [LN2_HI; LANES],
+        ln2_lo: [LN2_LO; LANES],
+        taylor,
+    }
+};
+
 /// `kernel::exp` on `N` values in `N / 4` AVX2 registers: the same
 /// operations in the same order, so the same bits as `kernel::exp` on
 /// each value. Each step is done for all the registers before the next,
 /// so that their chains of arithmetic are interleaved: one register's
 /// chain alone is too long (its latency) for the CPU to overlap with the
 /// next group's.
+///
+/// The constants are read from memory through a pointer the compiler
+/// cannot see through (`black_box`), so that it folds each read into the
+/// instruction that uses it (a memory operand) rather than broadcasting
+/// the constant into a register first: about 20 instructions fewer per
+/// register, the same arithmetic. (There are too few registers to keep
+/// them all between groups. With the Gaussian's constants formed once,
+/// the continuity and momentum passes 5-6 % faster at 40k particles on
+/// one thread, `benches/passes.rs`.)
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline]
@@ -346,7 +386,9 @@ fn exp_avx2<const N: usize>(x: [f64; N]) -> [f64; N] {
     use std::arch::x86_64::*;
     const { assert!(N.is_multiple_of(LANES) && N <= 4 * LANES) };
     let m = N / LANES;
-    let c = |v: f64| _mm256_set1_pd(v);
+    let cs = std::hint::black_box(&EXP_SPLATS);
+    // SAFETY: each row holds four f64, 32-byte aligned (`ExpSplats`).
+    let c = |v: &[f64; LANES]| unsafe { _mm256_load_pd(v.as_ptr()) };
     // Applies `op` to each of the m registers.
     macro_rules! each {
         ($($v:ident),* => $op:expr) => {{
@@ -363,15 +405,15 @@ fn exp_avx2<const N: usize>(x: [f64; N]) -> [f64; N] {
         // SAFETY: `x` holds N >= 4 (i + 1) f64, read unaligned.
         *v = unsafe { _mm256_loadu_pd(x.as_ptr().add(LANES * i)) };
     }
-    let x = each!(xs => _mm256_min_pd(_mm256_max_pd(xs, c(-700.0)), c(700.0)));
-    let t = each!(x => _mm256_add_pd(_mm256_mul_pd(x, c(std::f64::consts::LOG2_E)), c(SHIFT)));
-    let k = each!(t => _mm256_sub_pd(t, c(SHIFT)));
-    let r = each!(x, k => _mm256_sub_pd(x, _mm256_mul_pd(k, c(LN2_HI))));
-    let r = each!(r, k => _mm256_sub_pd(r, _mm256_mul_pd(k, c(LN2_LO))));
+    let x = each!(xs => _mm256_min_pd(_mm256_max_pd(xs, c(&cs.clamp[0])), c(&cs.clamp[1])));
+    let t = each!(x => _mm256_add_pd(_mm256_mul_pd(x, c(&cs.log2_e)), c(&cs.shift)));
+    let k = each!(t => _mm256_sub_pd(t, c(&cs.shift)));
+    let r = each!(x, k => _mm256_sub_pd(x, _mm256_mul_pd(k, c(&cs.ln2_hi))));
+    let r = each!(r, k => _mm256_sub_pd(r, _mm256_mul_pd(k, c(&cs.ln2_lo))));
     let r2 = each!(r => _mm256_mul_pd(r, r));
     let r4 = each!(r2 => _mm256_mul_pd(r2, r2));
     let r8 = each!(r4 => _mm256_mul_pd(r4, r4));
-    let q = |i: usize| each!(r => _mm256_add_pd(c(TAYLOR[2 * i]), _mm256_mul_pd(r, c(TAYLOR[2 * i + 1]))));
+    let q = |i: usize| each!(r => _mm256_add_pd(c(&cs.taylor[2 * i]), _mm256_mul_pd(r, c(&cs.taylor[2 * i + 1]))));
     let (q0, q1, q2, q3, q4, q5, q6) = (q(0), q(1), q(2), q(3), q(4), q(5), q(6));
     let s0 = each!(q0, q1, r2 => _mm256_add_pd(q0, _mm256_mul_pd(q1, r2)));
     let s1 = each!(q2, q3, r2 => _mm256_add_pd(q2, _mm256_mul_pd(q3, r2)));
