@@ -97,7 +97,7 @@ pub fn exp(x: f64) -> f64 {
     p * scale
 }
 
-/// The constants of `exp` (shared with its vector copy, `lanes::Avx2Fma`).
+/// The constants of `exp` (shared with its vector copy, `lanes::exp_avx2`).
 pub mod exp_constants {
     /// 1.5 * 2^52: adding it rounds to an integer, kept in the low bits.
     pub const SHIFT: f64 = 6_755_399_441_055_744.0;
