@@ -74,7 +74,7 @@ pub trait Kernel: Copy + Send + Sync {
 #[inline(always)]
 pub fn exp(x: f64) -> f64 {
     use exp_constants::*;
-    let x = x.clamp(-700.0, 700.0);
+    let x = x.clamp(-CLAMP, CLAMP);
     let t = x * std::f64::consts::LOG2_E + SHIFT;
     let k = t - SHIFT;
     let r = (x - k * LN2_HI) - k * LN2_LO;
@@ -99,6 +99,8 @@ pub fn exp(x: f64) -> f64 {
 
 /// The constants of `exp` (shared with its vector copy, `lanes::exp_avx2`).
 pub mod exp_constants {
+    /// |x| beyond which `exp` clamps its argument.
+    pub const CLAMP: f64 = 700.0;
     /// 1.5 * 2^52: adding it rounds to an integer, kept in the low bits.
     pub const SHIFT: f64 = 6_755_399_441_055_744.0;
     /// ln 2 in two parts, the first with trailing zero bits.
@@ -185,7 +187,7 @@ impl Kernel for Gaussian {
         // neighbour search (pairs beyond 3h are never visited) but kept here
         // for callers that evaluate the kernel directly.
         let inside = (r < Self::SUPPORT * self.h) as i32 as f64;
-        inside * (-2.0 * self.inv_h2) * self.norm * (-(r * r) * self.inv_h2).exp()
+        inside * self.grad_coef * (-(r * r) * self.inv_h2).exp()
     }
     #[inline(always)]
     fn grad_factor_sq(&self, r2: f64) -> f64 {

@@ -341,20 +341,20 @@ struct ExpSplats {
     shift: [f64; LANES],
     ln2_hi: [f64; LANES],
     ln2_lo: [f64; LANES],
-    taylor: [[f64; LANES]; 14],
+    taylor: [[f64; LANES]; crate::kernel::exp_constants::TAYLOR.len()],
 }
 
 #[cfg(target_arch = "x86_64")]
 static EXP_SPLATS: ExpSplats = {
     use crate::kernel::exp_constants::*;
-    let mut taylor = [[0.0; LANES]; 14];
+    let mut taylor = [[0.0; LANES]; TAYLOR.len()];
     let mut i = 0;
-    while i < 14 {
+    while i < TAYLOR.len() {
         taylor[i] = [TAYLOR[i]; LANES];
         i += 1;
     }
     ExpSplats {
-        clamp: [[-700.0; LANES], [700.0; LANES]],
+        clamp: [[-CLAMP; LANES], [CLAMP; LANES]],
         log2_e: [std::f64::consts::LOG2_E; LANES],
         shift: [SHIFT; LANES],
         ln2_hi: [LN2_HI; LANES],
