@@ -74,6 +74,15 @@ run_until(t_end);
 output_every(param("output_every", 0.0025));
 vtk_every(param("vtk_every", 0.025));          // ParaView frames (frames.pvd), s
 cfl(param("cfl", 0.2));
+// How the run advances (docs/method.md §1): "leapfrog" (eq. 1.5, two
+// neighbour sweeps per step, as published) or "verlet" (eq. 1.7, one sweep:
+// both rates at one state, a forward Euler step every euler_every steps).
+let scheme = param("integrator", "leapfrog");
+if scheme == "verlet" {
+    integrator(scheme, #{ euler_every: param("euler_every", 1000) });
+} else {
+    integrator(scheme);
+}
 snapshots([0.35, 0.40, 0.50]);
 
 probe("penetration_depth");
@@ -98,7 +107,8 @@ compare(#{
 // and without delta-SPH, and the seed's comparison of NS and LANS (both
 // forms) is repeated with Adami walls, where the gap at the body is gone.
 // The Wendland C2 variant (h = 1.5 dx, support 3 dx) is the configuration
-// measured closest to the experiment at dx = 5 mm (README).
+// measured closest to the experiment at dx = 5 mm (README). The last two
+// take the one-sweep Verlet step (eq. 1.7), which cannot run delta-SPH.
 sweep(#{
     dx: [0.02, 0.014, 0.01, 0.007, 0.005],
     variants: [
@@ -113,5 +123,7 @@ sweep(#{
         #{ label: "NS + delta-SPH, Adami walls, Wendland C2", model: "ns", boundary: "adami", density_diffusion: "fourtakas", kernel: "wendland", h_over_dx: 1.5 },
         #{ label: "LANS, paper form, Adami walls", model: "lans", lans_form: "paper", boundary: "adami" },
         #{ label: "LANS, difference form, Adami walls", model: "lans", lans_form: "difference", boundary: "adami" },
+        #{ label: "NS, one-sweep Verlet step", model: "ns", integrator: "verlet" },
+        #{ label: "NS, Adami walls, one-sweep Verlet step", model: "ns", boundary: "adami", integrator: "verlet" },
     ],
 });

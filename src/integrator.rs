@@ -126,6 +126,117 @@ pub fn second_kick(ps: &mut Particles, dt: f64) {
         });
 }
 
+/// How a scene advances in time (`integrator(...)`, docs/method.md §1).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Integrator {
+    /// The kick-drift-kick leapfrog above (eq. 1.5): two neighbour
+    /// sweeps per step (continuity at the middle, momentum at the end).
+    #[default]
+    Leapfrog,
+    /// The centred three-level step (eq. 1.7; Verlet 1967, as
+    /// DualSPHysics uses it): both rates at one state, one neighbour
+    /// sweep per step, and every `euler_every`-th step a forward Euler
+    /// step that couples the even and odd steps.
+    Verlet { euler_every: u32 },
+}
+
+impl Integrator {
+    /// The names `integrator(...)` takes.
+    pub const NAMES: [&'static str; 2] = ["leapfrog", "verlet"];
+    /// Steps between the Verlet step's Euler steps, unless the scene says.
+    pub const EULER_EVERY: u32 = 1000;
+
+    /// The label `summary.json` and `check` report.
+    pub fn label(&self) -> String {
+        match self {
+            Integrator::Leapfrog => "leapfrog".into(),
+            Integrator::Verlet { euler_every } => format!("verlet (euler every {euler_every})"),
+        }
+    }
+
+    /// Whether the step evaluates both rates in one sweep.
+    pub fn one_sweep(&self) -> bool {
+        matches!(self, Integrator::Verlet { .. })
+    }
+}
+
+crate::per_particle! {
+    /// The state of the step before the current one, which the Verlet step
+    /// (eq. 1.7) reads: reordered with the particles and saved in
+    /// checkpoints; empty under the leapfrog.
+    pub struct Previous, one PreviousValues {
+        /// u^{n-1} (m/s).
+        pub vel: crate::dim::Vector,
+        /// rho^{n-1} (kg/m^3).
+        pub rho: f64,
+    }
+}
+
+/// The Verlet step of the fluid and the densities (docs/method.md eq.
+/// 1.7), from the rates a^n and (d rho/dt)^n of the state n the
+/// particles hold:
+///   x^{n+1}   = x^n + dt (u^n + du) + dt^2/2 a^n               (fluid)
+///   u^{n+1}   = u^{n-1} + (dt_prev + dt) a^n                     (fluid)
+///   rho^{n+1} = rho^{n-1} + (dt_prev + dt) (d rho/dt)^n          (every particle)
+/// or, in an Euler step (`euler`), u^{n+1} = u^n + dt a^n and
+/// rho^{n+1} = rho^n + dt (d rho/dt)^n. `prev` takes u^n and rho^n; the
+/// particles' `vel_half`, the velocity the next sweep sees, is u^{n+1}.
+/// du is the model's drift correction, if it has one (`correction`);
+/// impermeable tank faces limit the drift velocity u^n + du + dt/2 a^n
+/// (eq. 8.10). Returns the largest drift speed and how many particles
+/// the faces held.
+pub fn verlet(
+    ps: &mut Particles,
+    prev: &mut Previous,
+    dt: f64,
+    dt_prev: f64,
+    euler: bool,
+    correction: Option<&[crate::dim::Vector]>,
+    walls: Option<&crate::boundary::kinematic::Impermeable>,
+) -> (f64, u64) {
+    let n = ps.len();
+    prev.vel.resize(n, crate::dim::Vector::zeros());
+    prev.rho.resize(n, 0.0);
+    // The span the rates of state n are applied over.
+    let (span, half) = (if euler { dt } else { dt_prev + dt }, 0.5 * dt);
+    ps.rho
+        .par_iter_mut()
+        .zip(prev.rho.par_iter_mut())
+        .zip(ps.drho.par_iter())
+        .with_min_len(CHUNK)
+        .for_each(|((rho, rho_prev), dr)| {
+            let base = if euler { *rho } else { *rho_prev };
+            *rho_prev = *rho;
+            *rho = base + span * dr;
+        });
+    let zero = crate::dim::Vector::zeros();
+    let (v2, held) = ps
+        .pos
+        .par_iter_mut()
+        .zip(ps.vel.par_iter_mut())
+        .zip(ps.vel_half.par_iter_mut())
+        .zip(prev.vel.par_iter_mut())
+        .zip(ps.acc.par_iter().zip(ps.kind.par_iter()))
+        .enumerate()
+        .with_min_len(CHUNK)
+        .map(|(i, ((((x, u), uh), u_prev), (a, kind)))| {
+            if *kind != Kind::Fluid {
+                return (0.0, 0);
+            }
+            let du = correction.map_or(zero, |c| c[i]);
+            let mut v = *u + du + a * half;
+            let held = walls.is_some_and(|w| w.limit(x, &mut v, dt));
+            *x += v * dt;
+            let base = if euler { *u } else { *u_prev };
+            *u_prev = *u;
+            *u = base + a * span;
+            *uh = *u;
+            (v.norm_squared(), held as u64)
+        })
+        .reduce(|| (0.0, 0), |a, b| (a.0.max(b.0), a.1 + b.1));
+    (v2.sqrt(), held)
+}
+
 /// The names of the time-step limits, as `StepLimits::limit` reports them.
 /// The fourth, a body's contact spring, the simulation adds (eq. 4.6).
 pub const LIMIT_NAMES: [&str; 4] = ["acoustic", "force", "viscous", "contact"];

@@ -42,11 +42,11 @@ use crate::dim::Vector;
 use crate::kernel::{CubicSpline, Gaussian, Kernel, KernelKind, QuinticSpline, WendlandC2};
 use crate::lanes::{Isa, Path, Scattered, Summed, F4, LANES, V4};
 use crate::model::Model;
-use crate::neighbours::{Group, Indices, Neighbours};
+use crate::neighbours::{Indices, Neighbours};
 use crate::particles::{Kind, Particles};
 use crate::physics::eos::Eos;
 use crate::physics::lans::Filtered;
-use crate::physics::scheme::{continuity_terms, filter_terms, momentum_terms, Scheme};
+use crate::physics::scheme::{continuity_terms, filter_terms, joint_terms, momentum_terms, Scheme};
 use crate::physics::{Fields, Own, Pair, PairTerm};
 use crate::scene::Scene;
 use rayon::prelude::*;
@@ -277,6 +277,25 @@ impl Pipeline {
                 self.refresh_volume(ps);
             }
             crate::with_path!(self.isa, P => with_kernel!(self, k => momentum::<P, _, _>(&k, terms, self, ps, nb)))
+        })
+    }
+
+    /// The equation of state, then the continuity and momentum passes as
+    /// one neighbour sweep (`physics::joint`, the one-sweep integrator):
+    /// d rho/dt of every particle and du/dt of every fluid and body
+    /// particle, both at the current state, with the velocities
+    /// `ps.vel_half`. The filter pass, if any, must have run on it.
+    pub fn joint(&mut self, ps: &mut Particles, nb: &Neighbours) {
+        self.eos_pass(ps);
+        if self.boundary.has_pass() {
+            self.boundary_pass(ps, nb);
+        }
+        let scheme = self.scheme;
+        joint_terms!(scheme, |terms| {
+            if reads_volume(&terms) {
+                self.refresh_volume(ps);
+            }
+            crate::with_path!(self.isa, P => with_kernel!(self, k => joint::<P, _, _>(&k, terms, self, ps, nb)))
         })
     }
 
@@ -516,6 +535,7 @@ fn sum_pairs<P: Path, Q: Summed, T: PairTerm<Q>>(
                 r2: g.r2,
                 u_ab,
                 grad,
+                g: g.g,
                 w,
                 inv_r2_eta2: g.inv_r2_eta2,
             };
@@ -656,14 +676,7 @@ fn momentum<P: Path, K: Kernel, T: PairTerm<Vector>>(
             #[inline(always)]
             |r2| k.grad_factor_lanes::<P, LANES>(r2),
             #[inline(always)]
-            |own, g| {
-                let u_ab = V4::splat(f.vel_seen[own.a]) - g.b.gather(f.vel_seen);
-                (
-                    u_ab,
-                    momentum_grad(own.fluid == 1.0, g, f.kind),
-                    F4::splat(0.0),
-                )
-            },
+            |own, g| momentum_pair(&f, own, &g.b, g.r_ab, g.g),
         );
         acc.par_iter_mut()
             .zip(sums.par_iter())
@@ -695,6 +708,106 @@ fn momentum<P: Path, K: Kernel, T: PairTerm<Vector>>(
     ps.acc = acc;
 }
 
+/// The joint sweep of the one-sweep integrator (`Pipeline::joint`): the
+/// continuity pass's d rho_a/dt for every particle and the momentum
+/// pass's du_a/dt for every fluid and body particle, from one walk of the
+/// list, each pair's group formed as the momentum pass forms it
+/// (`physics::joint` gives the continuity terms their own view of it).
+fn joint<P: Path, K: Kernel, T: PairTerm<(f64, Vector)>>(
+    k: &K,
+    terms: T,
+    pl: &Pipeline,
+    ps: &mut Particles,
+    nb: &Neighbours,
+) where
+    T::Sum: Scattered,
+{
+    let (mut drho, mut acc) = (std::mem::take(&mut ps.drho), std::mem::take(&mut ps.acc));
+    let f = pl.fields(ps);
+    let eta2 = crate::physics::eta2(pl.h);
+    let mut rates = Vec::new();
+    if T::MUTUAL && pl.each_pair_once {
+        let mut sums = Vec::new();
+        sum_each_pair_once::<P, _, _>(
+            &terms,
+            &f,
+            nb,
+            eta2,
+            &mut rates,
+            &mut sums,
+            #[inline(always)]
+            |a| own(&f, f.p_rho2[a], a),
+            #[inline(always)]
+            |r2| k.grad_factor_lanes::<P, LANES>(r2),
+            #[inline(always)]
+            |own, g| momentum_pair(&f, own, &g.b, g.r_ab, g.g),
+        );
+        rates
+            .par_iter_mut()
+            .zip(sums.par_iter())
+            .enumerate()
+            .with_min_len(CHUNK)
+            .for_each(|(a, (q, s))| terms.finish(&f, &own(&f, f.p_rho2[a], a), q, *s));
+    } else {
+        rates.resize(ps.len(), (0.0, Vector::zeros()));
+        rates
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(CHUNK)
+            .for_each(|(a, q)| {
+                let own = own(&f, f.p_rho2[a], a);
+                *q = P::run(
+                    #[inline(always)]
+                    || {
+                        sum_pairs::<P, _, _>(
+                            &terms,
+                            &f,
+                            &own,
+                            nb,
+                            eta2,
+                            #[inline(always)]
+                            |r2| k.grad_factor_lanes::<P, LANES>(r2),
+                            #[inline(always)]
+                            |b, r_ab, g| momentum_pair(&f, &own, b, r_ab, g),
+                        )
+                    },
+                )
+            });
+    }
+    drho.par_iter_mut()
+        .zip(acc.par_iter_mut())
+        .zip(rates.par_iter())
+        .enumerate()
+        .with_min_len(CHUNK)
+        .for_each(|(a, ((drho, acc), q))| {
+            *drho = q.0;
+            *acc = if boundary::is_fixed(f.kind[a]) {
+                Vector::zeros()
+            } else {
+                q.1
+            };
+        });
+    ps.drho = drho;
+    ps.acc = acc;
+}
+
+/// u_ab (with the velocities the viscous terms see) and grad_a W_ab of a
+/// group, as the momentum pass (and the joint sweep) forms them.
+#[inline(always)]
+fn momentum_pair<P: Path>(
+    f: &Fields,
+    own: &Own,
+    b: &Indices<P>,
+    r_ab: V4<P>,
+    g: F4<P>,
+) -> (V4<P>, V4<P>, F4<P>) {
+    (
+        V4::splat(f.vel_seen[own.a]) - b.gather(f.vel_seen),
+        momentum_grad(own.fluid == 1.0, b, r_ab, g, f.kind),
+        F4::splat(0.0),
+    )
+}
+
 /// grad_a W_ab of a group of the momentum pass. A body particle feels
 /// only fluid (solids touch through `crate::contact`, docs/method.md §4):
 /// every term carries grad W, so a particle that is not fluid has its
@@ -704,11 +817,17 @@ fn momentum<P: Path, K: Kernel, T: PairTerm<Vector>>(
 /// momentum pass 7 % faster on the seed case at 1 cm and 15 % at 5 mm
 /// than with the mask computed for every pair, the same bits).
 #[inline(always)]
-fn momentum_grad<P: Path>(fluid_a: bool, g: &Group<P>, kind: &[Kind]) -> V4<P> {
+fn momentum_grad<P: Path>(
+    fluid_a: bool,
+    b: &Indices<P>,
+    r_ab: V4<P>,
+    g: F4<P>,
+    kind: &[Kind],
+) -> V4<P> {
     if fluid_a {
-        g.r_ab * g.g
+        r_ab * g
     } else {
-        g.r_ab * (g.b.fluid(kind) * g.g)
+        r_ab * (b.fluid(kind) * g)
     }
 }
 
@@ -741,7 +860,8 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
                 r_ab: g.r_ab,
                 r2: g.r2,
                 u_ab: u_seen_a - g.b.gather(f.vel_seen),
-                grad: momentum_grad(fluid_a, g, f.kind),
+                grad: momentum_grad(fluid_a, &g.b, g.r_ab, g.g, f.kind),
+                g: g.g,
                 w: F4::splat(0.0),
                 inv_r2_eta2: g.inv_r2_eta2,
             };

@@ -5,7 +5,7 @@ use crate::body::{self, Body};
 use crate::dim::Vector;
 use crate::energy::Accounting;
 use crate::health::{self, Unstable};
-use crate::integrator::{self, StepLimits};
+use crate::integrator::{self, Integrator, StepLimits};
 use crate::neighbours::Neighbours;
 use crate::particles::Particles;
 use crate::pipeline::Pipeline;
@@ -110,6 +110,11 @@ pub struct Simulation {
     /// and the largest contact frequency of the last momentum pass (rad/s).
     contact: Option<crate::contact::Contact>,
     contact_omega: f64,
+    /// How the run advances in time (`integrator(...)`).
+    pub integrator: Integrator,
+    /// u and rho of the step before, which the Verlet step reads (empty
+    /// under the leapfrog).
+    previous: integrator::Previous,
 }
 
 impl Simulation {
@@ -171,6 +176,8 @@ impl Simulation {
             wall_corrections: 0,
             contact: None,
             contact_omega: 0.0,
+            integrator: scene.run.integrator,
+            previous: integrator::Previous::default(),
         };
         if !sim.bodies.is_empty() {
             let faces = scene.tank_faces();
@@ -219,6 +226,7 @@ impl Simulation {
             b.save(e);
         }
         self.pipeline.save(e);
+        self.previous.save(e);
         e.vectors(&self.built_on);
         for v in [self.skin, self.list_skin, self.moved] {
             e.f64(v);
@@ -267,6 +275,7 @@ impl Simulation {
             b.restore(d)?;
         }
         sim.pipeline.restore(d, n)?;
+        sim.previous = integrator::Previous::restore(d, n, true)?;
         sim.built_on = d.vectors(Some(n))?;
         sim.skin = d.f64()?;
         sim.list_skin = d.f64()?;
@@ -321,6 +330,7 @@ impl Simulation {
         let order = self.neighbours.rebuild(&mut self.particles, radius);
         self.built_on.clone_from(&self.particles.pos);
         self.pipeline.state.permute(&order);
+        self.previous.permute(&order);
         self.list_skin = skin;
         self.moved = 0.0;
         self.rebuilds += 1;
@@ -352,8 +362,10 @@ impl Simulation {
         self.timings.continuity += t0.elapsed();
     }
 
-    /// The filter pass (if the model has one), the momentum pass, then the
-    /// force and torque on each body (eqs. 19, 20).
+    /// The filter pass (if the model has one), the momentum pass (with the
+    /// one-sweep integrator, the continuity and momentum passes as one
+    /// sweep, timed as momentum), then the force and torque on each body
+    /// (eqs. 19, 20).
     fn momentum(&mut self) -> Result<(), Unstable> {
         self.tank_frame()?;
         if self.pipeline.model.filter_pass() {
@@ -382,8 +394,12 @@ impl Simulation {
                 })
                 .collect::<Result<_, Unstable>>()?;
         }
-        self.pipeline
-            .momentum(&mut self.particles, &self.neighbours);
+        if self.integrator.one_sweep() {
+            self.pipeline.joint(&mut self.particles, &self.neighbours);
+        } else {
+            self.pipeline
+                .momentum(&mut self.particles, &self.neighbours);
+        }
         self.timings.momentum += t0.elapsed();
         if !self.bodies.is_empty() {
             let t1 = Instant::now();
@@ -405,6 +421,22 @@ impl Simulation {
             integrator::drift(&mut self.particles, tau);
             0.0
         }
+    }
+
+    /// Kicks every body (`Body::first_kick` or `Body::second_kick`, eqs.
+    /// 22-23) by dt/2 at the reported time `t`, with the force and torque
+    /// of the last momentum pass.
+    fn kick_bodies(
+        &mut self,
+        dt: f64,
+        t: f64,
+        kick: fn(&mut Body, f64, &Vector, f64) -> Result<(), String>,
+    ) -> Result<(), Unstable> {
+        let g = self.pipeline.gravity;
+        for (i, b) in self.bodies.iter_mut().enumerate() {
+            kick(b, dt, &g, t).map_err(|e| motion_failed(i, e))?;
+        }
+        Ok(())
     }
 
     /// Drifts the bodies by tau, to the reported time `t`, and places
@@ -440,7 +472,9 @@ impl Simulation {
     fn evaluate(&mut self) -> Result<(), Unstable> {
         self.particles.vel_half.clone_from(&self.particles.vel);
         self.rebuild(self.skin);
-        self.continuity();
+        if !self.integrator.one_sweep() {
+            self.continuity();
+        }
         self.momentum()
     }
 
@@ -458,16 +492,15 @@ impl Simulation {
     /// of the last momentum pass) and drifts, and their particles are
     /// placed rigidly after each drift (eq. 21).
     pub fn step(&mut self, dt_max: f64) -> Result<f64, Unstable> {
+        if let Integrator::Verlet { euler_every } = self.integrator {
+            return self.verlet_step(dt_max, euler_every);
+        }
         let dt = self.dt_limit.min(dt_max);
         let has_bodies = !self.bodies.is_empty();
         let t0 = Instant::now();
         let (t_half, t_end) = (self.now() + 0.5 * dt, self.now() + dt);
         if has_bodies {
-            let g = self.pipeline.gravity;
-            for (i, b) in self.bodies.iter_mut().enumerate() {
-                b.first_kick(dt, &g, t_half)
-                    .map_err(|e| motion_failed(i, e))?;
-            }
+            self.kick_bodies(dt, t_half, Body::first_kick)?;
             self.drift_bodies(0.5 * dt, t_half)?;
         }
         let (u_max, held) =
@@ -500,14 +533,61 @@ impl Simulation {
         let t2 = Instant::now();
         integrator::second_kick(&mut self.particles, dt);
         if has_bodies {
-            let g = self.pipeline.gravity;
-            for (i, b) in self.bodies.iter_mut().enumerate() {
-                b.second_kick(dt, &g, t_end)
-                    .map_err(|e| motion_failed(i, e))?;
-            }
+            self.kick_bodies(dt, t_end, Body::second_kick)?;
             body::set_velocities(&mut self.particles, &self.bodies);
         }
         self.timings.integrate += t2.elapsed();
+        self.check_state()?;
+        Ok(dt)
+    }
+
+    /// Advances by one Verlet step (`integrator::verlet`, docs/method.md
+    /// eq. 1.7) of at most `dt_max` (s), a forward Euler step when the
+    /// steps taken are a multiple of `euler_every` (the first step is
+    /// one); returns the step taken. The rates of the state the step
+    /// starts from are those of the last sweep; one sweep at the end of
+    /// the step gives the next state's. Bodies take the leapfrog's kicks
+    /// about one drift of dt, with the force of the sweeps before and after
+    /// (eqs. 21-23). The list is checked after the drift, which moves a
+    /// particle by at most dt |u^n + du + dt/2 a^n|max: it is rebuilt when
+    /// the distance moved since its build could exceed half its skin.
+    fn verlet_step(&mut self, dt_max: f64, euler_every: u32) -> Result<f64, Unstable> {
+        let dt = self.dt_limit.min(dt_max);
+        let has_bodies = !self.bodies.is_empty();
+        let t0 = Instant::now();
+        let (t_half, t_end) = (self.now() + 0.5 * dt, self.now() + dt);
+        if has_bodies {
+            self.kick_bodies(dt, t_half, Body::first_kick)?;
+            self.drift_bodies(dt, t_end)?;
+        }
+        let euler = self.steps.is_multiple_of(u64::from(euler_every.max(1)));
+        let (u_max, held) = integrator::verlet(
+            &mut self.particles,
+            &mut self.previous,
+            dt,
+            self.dt,
+            euler,
+            self.pipeline.drift_correction(),
+            self.impermeable.as_ref(),
+        );
+        self.wall_corrections += held;
+        let drift = dt * u_max.max(self.body_speed_bound());
+        self.t += dt;
+        self.steps += 1;
+        self.dt = dt;
+        self.timings.integrate += t0.elapsed();
+        self.check_positions()?;
+        self.moved += drift;
+        if 2.0 * self.moved > self.list_skin {
+            self.rebuild(self.skin);
+        }
+        self.momentum()?;
+        if has_bodies {
+            let t1 = Instant::now();
+            self.kick_bodies(dt, t_end, Body::second_kick)?;
+            body::set_velocities(&mut self.particles, &self.bodies);
+            self.timings.integrate += t1.elapsed();
+        }
         self.check_state()?;
         Ok(dt)
     }

@@ -13,17 +13,6 @@ mod common;
 use splashdown::dim::Vector;
 use splashdown::simulation::Simulation;
 
-/// A simulation of `name` with `set`, advanced `steps` steps (so that the
-/// flow is not at rest and the bodies touch the water).
-fn advanced(name: &str, set: &[(&str, &str)], steps: usize) -> Simulation {
-    let scene = common::load(name, set);
-    let mut sim = Simulation::new(&scene).unwrap();
-    for _ in 0..steps {
-        sim.step(f64::INFINITY).unwrap();
-    }
-    sim
-}
-
 /// The density rates, the filtered velocities (with the drift
 /// corrections, where the model has a filter pass) and the accelerations
 /// of one continuity, one filter and one momentum pass on `sim`'s state,
@@ -125,7 +114,7 @@ fn each_pair_once_gives_the_full_gathers_sums_to_round_off() {
         ),
     ];
     for (name, set, steps) in cases {
-        let mut sim = advanced(name, set, steps);
+        let mut sim = common::advanced(name, set, steps);
         let (drho_full, ubar_full, acc_full) = rates(&mut sim, false);
         let (drho_once, ubar_once, acc_once) = rates(&mut sim, true);
         let d = relative_difference(&drho_full, &drho_once);
@@ -172,7 +161,7 @@ fn each_pair_once_is_identical_on_one_and_two_threads() {
             .build()
             .unwrap();
         pool.install(|| {
-            let sim = advanced("water_entry_half_buoyant.rhai", set, 300);
+            let sim = common::advanced("water_entry_half_buoyant.rhai", set, 300);
             let ps = &sim.particles;
             let mut v: Vec<_> = (0..ps.len())
                 .map(|i| (ps.id[i], ps.pos[i], ps.rho[i].to_bits()))
@@ -259,7 +248,7 @@ fn the_command_line_chooses_and_reports_how_pairs_are_summed() {
 /// b > a: every pair of the list once (in a dam break, with walls).
 #[test]
 fn the_neighbours_after_a_particle_are_those_of_higher_index() {
-    let mut sim = advanced("dam_break.rhai", &[("dx", "0.005")], 50);
+    let mut sim = common::advanced("dam_break.rhai", &[("dx", "0.005")], 50);
     // The gather's full list, rebuilt on the positions the run's list of
     // each pair once was built on.
     sim.set_each_pair_once(false);

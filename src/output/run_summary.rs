@@ -114,6 +114,7 @@ pub fn blank(scene: &Scene) -> Summary {
         particle_steps_per_second: 0.0,
         model: scene.model.label(),
         boundary: crate::boundary::Boundary::new(scene).label(),
+        integrator: scene.run.integrator.label(),
         terms: pipeline.terms().iter().map(|s| s.to_string()).collect(),
         params: scene.params.to_json(),
         errors: Vec::new(),

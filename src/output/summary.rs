@@ -148,6 +148,10 @@ pub struct Summary {
     pub model: String,
     /// The boundary model(s), e.g. "dbc" or "adami (no_slip)".
     pub boundary: String,
+    /// How the run advanced in time, e.g. "leapfrog" or "verlet (euler
+    /// every 1000)" (empty in summaries written before it was reported).
+    #[serde(default)]
+    pub integrator: String,
     pub terms: Vec<String>,
     pub params: serde_json::Value,
     pub errors: Vec<ErrorEntry>,

@@ -33,6 +33,7 @@ pub mod continuity;
 pub mod diffusion;
 pub mod eos;
 pub mod gravity;
+pub mod joint;
 pub mod lans;
 pub mod pressure;
 pub mod scheme;
@@ -95,6 +96,10 @@ pub struct Pair<P: Path> {
     pub u_ab: V4<P>,
     /// grad_a W_ab (the momentum pass zeroes it for a body-body pair).
     pub grad: V4<P>,
+    /// The group's kernel factor as the pass asked for it: the gradient
+    /// factor (grad_a W_ab = r_ab g before the momentum pass's mask), or
+    /// W_ab in the filter pass.
+    pub g: F4<P>,
     /// W_ab (the filter pass; zero in the others).
     pub w: F4<P>,
     /// 1 / (r_ab^2 + eta^2), eta^2 = 0.01 h^2 (`eta2`), where one of the

@@ -54,6 +54,21 @@ macro_rules! momentum_terms {
     };
 }
 
+/// Runs `$body` with `$t` bound to the continuity and momentum terms as
+/// one term of the joint sweep (`super::joint::Joint`, the one-sweep
+/// integrator).
+macro_rules! joint_terms {
+    ($s:expr, |$t:ident| $body:expr) => {
+        continuity_terms!($s, |continuity| momentum_terms!($s, |momentum| {
+            let $t = $crate::physics::joint::Joint {
+                continuity,
+                momentum,
+            };
+            $body
+        }))
+    };
+}
+
 /// The terms of a scene, with their constants.
 #[derive(Clone, Copy, Debug)]
 pub struct Scheme {
@@ -102,4 +117,4 @@ impl Scheme {
     }
 }
 
-pub(crate) use {continuity_terms, filter_terms, momentum_terms};
+pub(crate) use {continuity_terms, filter_terms, joint_terms, momentum_terms};

@@ -180,6 +180,7 @@ fn pairs_once_of<P: Path, Q: Scattered, T: PairTerm<Q>>(
                 r2: g.r2,
                 u_ab,
                 grad,
+                g: g.g,
                 w,
                 inv_r2_eta2: g.inv_r2_eta2,
             };

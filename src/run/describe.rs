@@ -79,6 +79,15 @@ pub fn describe(scene: &Scene) -> String {
             ""
         }
     );
+    s += &format!(
+        "integrator   {}{}\n",
+        scene.run.integrator.label(),
+        if scene.run.integrator.one_sweep() {
+            ": continuity and momentum in one sweep (eq. 1.7)"
+        } else {
+            ": kick-drift-kick, two sweeps per step (eq. 1.5)"
+        }
+    );
     for w in scene.warnings() {
         s += &format!("warning      {w}\n");
     }

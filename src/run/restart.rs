@@ -41,7 +41,9 @@ pub fn fingerprint(scene: &Scene) -> u64 {
     checkpoint::fnv1a(kept.as_bytes())
 }
 
-/// The state a run starts from: fresh, or a checkpoint's.
+/// The state a run starts from: fresh, or a checkpoint's. (Made once
+/// per run and matched at once: the variants' sizes do not matter.)
+#[allow(clippy::large_enum_variant)]
 pub(super) enum Start<'a> {
     Ready(Box<Simulation>, Writer<'a>, Option<String>),
     /// The initial state is unhealthy: the run ends before its first step.

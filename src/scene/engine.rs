@@ -60,6 +60,7 @@ struct Builder {
     vtk_every: Option<f64>,
     checkpoint_every: Option<f64>,
     cfl: Option<f64>,
+    integrator: crate::integrator::Integrator,
     skin_over_h: Option<f64>,
     snapshots: Vec<f64>,
     probes: Vec<Probe>,
@@ -104,7 +105,7 @@ use Forms::{Own, Positive};
 
 /// Every function of the scene language, and how it is registered: the
 /// one list of them (for registration, suggestions and docs).
-const TABLE: [(&str, Forms); 41] = [
+const TABLE: [(&str, Forms); 42] = [
     ("param", Own(param::param)),
     (
         "spacing",
@@ -154,6 +155,7 @@ const TABLE: [(&str, Forms); 41] = [
     ("body", Own(geometry::body)),
     ("run_until", Own(run_control::run_until)),
     ("time_origin", Own(run_control::time_origin)),
+    ("integrator", Own(run_control::integrator)),
     (
         "output_every",
         Positive {
@@ -231,8 +233,8 @@ const TABLE: [(&str, Forms); 41] = [
 
 /// Every function the scene language registers (for suggestions and docs):
 /// the names of `TABLE`, in its order.
-pub const FUNCTIONS: [&str; 41] = {
-    let mut names = [""; 41];
+pub const FUNCTIONS: [&str; TABLE.len()] = {
+    let mut names = [""; TABLE.len()];
     let mut i = 0;
     while i < TABLE.len() {
         names[i] = TABLE[i].0;

@@ -193,6 +193,9 @@ pub struct RunControl {
     pub output_every: f64,
     /// Courant number of the time-step limits.
     pub cfl: f64,
+    /// How the run advances in time (`integrator(...)`; the leapfrog
+    /// unless the scene says).
+    pub integrator: crate::integrator::Integrator,
     /// The neighbour list's skin beyond the kernel support, in smoothing
     /// lengths (`neighbour_skin`).
     pub skin_over_h: f64,
@@ -315,6 +318,8 @@ pub struct SourceLines {
     pub max_wall_penetration: Option<Line>,
     /// `boundary(name)`.
     pub boundary: Option<Line>,
+    /// `integrator(name)`.
+    pub integrator: Option<Line>,
 }
 
 impl SourceLines {

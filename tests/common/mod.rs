@@ -12,6 +12,20 @@ pub fn scenario(name: &str) -> PathBuf {
         .join(name)
 }
 
+/// A simulation of `name` with `set`, advanced `steps` steps.
+pub fn advanced(
+    name: &str,
+    set: &[(&str, &str)],
+    steps: usize,
+) -> splashdown::simulation::Simulation {
+    let scene = load(name, set);
+    let mut sim = splashdown::simulation::Simulation::new(&scene).unwrap();
+    for _ in 0..steps {
+        sim.step(f64::INFINITY).unwrap();
+    }
+    sim
+}
+
 pub fn load(name: &str, set: &[(&str, &str)]) -> Scene {
     let overrides: Overrides = set
         .iter()

@@ -224,6 +224,7 @@ fn finish(b: Builder, path: &Path) -> Result<Scene, InputError> {
             t_end,
             output_every: b.output_every.unwrap_or(duration / 200.0),
             cfl: b.cfl.unwrap_or(0.2),
+            integrator: b.integrator,
             skin_over_h: b.skin_over_h.unwrap_or(crate::kernel::SKIN_OVER_H),
             vtk_every: b.vtk_every,
             checkpoint_every: b.checkpoint_every,
