@@ -11,6 +11,10 @@
 //! - `momentum_lans_paper`, `momentum_lans_difference`: eq. 7 plus the LANS
 //!   term of eq. 17 (its cost is these less `momentum_ns`);
 //! - `momentum_artificial_viscosity`: eq. 7 plus Monaghan's term;
+//! - `joint_ns`: the equation of state and eqs. 6 and 7 in one sweep, as
+//!   the one-sweep integrator runs them (`integrator("verlet")`,
+//!   `Pipeline::joint`): what it saves is `continuity_ns` plus
+//!   `momentum_ns` less this;
 //! - `integrate`: the leapfrog's kicks, drifts and density update of one
 //!   step (`integrator`), no neighbour sweep;
 //! - `boundary_adami`, `boundary_mdbc`: the boundary pass of each model
@@ -112,6 +116,13 @@ fn passes(c: &mut Criterion) {
                 })
             });
         }
+        let (mut ps, list, mut pl) = setup_with(target, "gaussian", &[]);
+        group.bench_function(id("joint_ns"), |b| {
+            b.iter(|| {
+                pl.joint(&mut ps, black_box(&list));
+                black_box((&ps.drho, &ps.acc));
+            })
+        });
         let boundary_cases: [(&str, &[(&str, &str)]); 2] = [
             ("boundary_adami", &[("boundary", "adami")]),
             (
