@@ -233,6 +233,11 @@ impl Pipeline {
     /// it): d rho/dt of every particle, with the velocities `ps.vel_half`.
     /// `nb` must hold the particles' neighbours.
     pub fn continuity(&mut self, ps: &mut Particles, nb: &Neighbours) {
+        self.continuity_sums(ps, nb);
+    }
+
+    /// The continuity pass's sums (`continuity`).
+    fn continuity_sums(&mut self, ps: &mut Particles, nb: &Neighbours) {
         let scheme = self.scheme;
         continuity_terms!(scheme, |terms| {
             if reads_volume(&terms) {
@@ -271,6 +276,12 @@ impl Pipeline {
         if self.boundary.has_pass() {
             self.boundary_pass(ps, nb);
         }
+        self.momentum_sums(ps, nb);
+    }
+
+    /// The momentum pass's sums, after the equation of state and the
+    /// boundary pass (`momentum`).
+    fn momentum_sums(&mut self, ps: &mut Particles, nb: &Neighbours) {
         let scheme = self.scheme;
         momentum_terms!(scheme, |terms| {
             if reads_volume(&terms) {
@@ -284,11 +295,20 @@ impl Pipeline {
     /// one neighbour sweep (`physics::joint`, the one-sweep integrator):
     /// d rho/dt of every particle and du/dt of every fluid and body
     /// particle, both at the current state, with the velocities
-    /// `ps.vel_half`. The filter pass, if any, must have run on it.
+    /// `ps.vel_half`. The filter pass, if any, must have run on it. With
+    /// the gather (`--pairs gather`) or density diffusion (which the
+    /// Verlet step refuses), the two passes' own sums run in turn on the
+    /// same state instead: the same bits (`tests/verlet.rs`), without a
+    /// third set of compiled loops for them.
     pub fn joint(&mut self, ps: &mut Particles, nb: &Neighbours) {
         self.eos_pass(ps);
         if self.boundary.has_pass() {
             self.boundary_pass(ps, nb);
+        }
+        if !self.each_pair_once || self.scheme.diffusion.is_some() {
+            self.continuity_sums(ps, nb);
+            self.momentum_sums(ps, nb);
+            return;
         }
         let scheme = self.scheme;
         joint_terms!(scheme, |terms| {
@@ -711,8 +731,9 @@ fn momentum<P: Path, K: Kernel, T: PairTerm<Vector>>(
 /// The joint sweep of the one-sweep integrator (`Pipeline::joint`): the
 /// continuity pass's d rho_a/dt for every particle and the momentum
 /// pass's du_a/dt for every fluid and body particle, from one walk of the
-/// list, each pair's group formed as the momentum pass forms it
-/// (`physics::joint` gives the continuity terms their own view of it).
+/// list, each pair once (`sum_each_pair_once`), each pair's group formed
+/// as the momentum pass forms it (`physics::joint` gives the continuity
+/// terms their own view of it).
 fn joint<P: Path, K: Kernel, T: PairTerm<(f64, Vector)>>(
     k: &K,
     terms: T,
@@ -725,61 +746,28 @@ fn joint<P: Path, K: Kernel, T: PairTerm<(f64, Vector)>>(
     let (mut drho, mut acc) = (std::mem::take(&mut ps.drho), std::mem::take(&mut ps.acc));
     let f = pl.fields(ps);
     let eta2 = crate::physics::eta2(pl.h);
-    let mut rates = Vec::new();
-    if T::MUTUAL && pl.each_pair_once {
-        let mut sums = Vec::new();
-        sum_each_pair_once::<P, _, _>(
-            &terms,
-            &f,
-            nb,
-            eta2,
-            &mut rates,
-            &mut sums,
-            #[inline(always)]
-            |a| own(&f, f.p_rho2[a], a),
-            #[inline(always)]
-            |r2| k.grad_factor_lanes::<P, LANES>(r2),
-            #[inline(always)]
-            |own, g| momentum_pair(&f, own, &g.b, g.r_ab, g.g),
-        );
-        rates
-            .par_iter_mut()
-            .zip(sums.par_iter())
-            .enumerate()
-            .with_min_len(CHUNK)
-            .for_each(|(a, (q, s))| terms.finish(&f, &own(&f, f.p_rho2[a], a), q, *s));
-    } else {
-        rates.resize(ps.len(), (0.0, Vector::zeros()));
-        rates
-            .par_iter_mut()
-            .enumerate()
-            .with_min_len(CHUNK)
-            .for_each(|(a, q)| {
-                let own = own(&f, f.p_rho2[a], a);
-                *q = P::run(
-                    #[inline(always)]
-                    || {
-                        sum_pairs::<P, _, _>(
-                            &terms,
-                            &f,
-                            &own,
-                            nb,
-                            eta2,
-                            #[inline(always)]
-                            |r2| k.grad_factor_lanes::<P, LANES>(r2),
-                            #[inline(always)]
-                            |b, r_ab, g| momentum_pair(&f, &own, b, r_ab, g),
-                        )
-                    },
-                )
-            });
-    }
+    let (mut rates, mut sums) = (Vec::new(), Vec::new());
+    sum_each_pair_once::<P, _, _>(
+        &terms,
+        &f,
+        nb,
+        eta2,
+        &mut rates,
+        &mut sums,
+        #[inline(always)]
+        |a| own(&f, f.p_rho2[a], a),
+        #[inline(always)]
+        |r2| k.grad_factor_lanes::<P, LANES>(r2),
+        #[inline(always)]
+        |own, g| momentum_pair(&f, own, &g.b, g.r_ab, g.g),
+    );
     drho.par_iter_mut()
         .zip(acc.par_iter_mut())
-        .zip(rates.par_iter())
+        .zip(rates.par_iter_mut().zip(sums.par_iter()))
         .enumerate()
         .with_min_len(CHUNK)
-        .for_each(|(a, ((drho, acc), q))| {
+        .for_each(|(a, ((drho, acc), (q, s)))| {
+            terms.finish(&f, &own(&f, f.p_rho2[a], a), q, *s);
             *drho = q.0;
             *acc = if boundary::is_fixed(f.kind[a]) {
                 Vector::zeros()

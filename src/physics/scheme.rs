@@ -56,16 +56,18 @@ macro_rules! momentum_terms {
 
 /// Runs `$body` with `$t` bound to the continuity and momentum terms as
 /// one term of the joint sweep (`super::joint::Joint`, the one-sweep
-/// integrator).
+/// integrator): eq. 6 alone on the continuity side, since the Verlet
+/// step refuses density diffusion (`Pipeline::joint` runs the two passes
+/// in turn if a scheme has it).
 macro_rules! joint_terms {
     ($s:expr, |$t:ident| $body:expr) => {
-        continuity_terms!($s, |continuity| momentum_terms!($s, |momentum| {
+        momentum_terms!($s, |momentum| {
             let $t = $crate::physics::joint::Joint {
-                continuity,
+                continuity: $crate::physics::continuity::Continuity,
                 momentum,
             };
             $body
-        }))
+        })
     };
 }
 
