@@ -17,6 +17,8 @@
 //! within seconds. This form costs one extra neighbour sweep (the
 //! continuity pass) and no extra grid rebuild (see `Simulation::step`).
 //! Wall particles keep x and u (= 0) and evolve only their density.
+//! A scene may take instead the one-sweep Verlet step (`Integrator`,
+//! `verlet`, docs/method.md eq. 1.7): both rates at one state.
 //! Where the model corrects the drift (particles moving with ubar, or
 //! XSPH), both half drifts use u^{n+1/2} + du, du from the filter pass at
 //! the end of the previous step; the continuity equation keeps u.

@@ -35,7 +35,9 @@
 //! the passes are exactly those of eq. 6 and 7. How wall and body
 //! particles take part is the boundary model's (`crate::boundary`).
 //! The integrator (see `integrator`) runs continuity at the middle of the
-//! step and the filter and momentum at its end.
+//! step and the filter and momentum at its end; the one-sweep Verlet step
+//! runs the filter and `Pipeline::joint`, continuity and momentum in one
+//! sweep, at its end.
 
 use crate::boundary;
 use crate::dim::Vector;
