@@ -53,6 +53,8 @@ use crate::physics::{Fields, Own, Pair, PairTerm};
 use crate::scene::Scene;
 use rayon::prelude::*;
 
+mod filter;
+mod joint;
 mod pairs_once;
 pub use pairs_once::{choose_pair_sums, chosen_pair_sums, PAIR_SUMS};
 use pairs_once::{sum_each_pair_once, GATHER};
@@ -262,7 +264,7 @@ impl Pipeline {
         corr.resize(ps.len(), Vector::zeros());
         let scheme = self.scheme;
         filter_terms!(scheme, |terms| {
-            crate::with_path!(self.isa, P => with_kernel!(self, k => filter::<P, _, _>(&k, terms, self, ps, nb, &mut ubar, &mut corr)))
+            crate::with_path!(self.isa, P => with_kernel!(self, k => filter::filter::<P, _, _>(&k, terms, self, ps, nb, &mut ubar, &mut corr)))
         });
         self.ubar = ubar;
         self.state.drift_correction = corr;
@@ -317,7 +319,7 @@ impl Pipeline {
             if reads_volume(&terms) {
                 self.refresh_volume(ps);
             }
-            crate::with_path!(self.isa, P => with_kernel!(self, k => joint::<P, _, _>(&k, terms, self, ps, nb)))
+            crate::with_path!(self.isa, P => with_kernel!(self, k => joint::joint::<P, _, _>(&k, terms, self, ps, nb)))
         })
     }
 
@@ -569,98 +571,6 @@ fn sum_pairs<P: Path, Q: Summed, T: PairTerm<Q>>(
     q
 }
 
-/// The filter pass, for every particle a (walls at rest and body
-/// particles at their rigid velocity count as any neighbour):
-///   ubar_a = sum_b V_b u_b W_ab [/ sum_b V_b W_ab if Shepard]      (eq. 15)
-///   xsph_a = epsilon sum_b m_b / rho_bar_ab (u_b - u_a) W_ab       [XSPH]
-/// and the drift correction (ubar_a - u_a if particles move with ubar)
-/// + xsph_a. The self pair is included (W_aa > 0).
-fn filter<P: Path, K: Kernel, T: PairTerm<Filtered>>(
-    k: &K,
-    terms: T,
-    pl: &Pipeline,
-    ps: &Particles,
-    nb: &Neighbours,
-    ubar: &mut [Vector],
-    corr: &mut [Vector],
-) where
-    T::Sum: Scattered,
-{
-    let f = pl.fields(ps);
-    let eta2 = crate::physics::eta2(pl.h);
-    if T::MUTUAL && pl.each_pair_once {
-        let (mut q, mut sums) = (Vec::new(), Vec::new());
-        sum_each_pair_once::<P, _, _>(
-            &terms,
-            &f,
-            nb,
-            eta2,
-            &mut q,
-            &mut sums,
-            #[inline(always)]
-            |a| own(&f, 0.0, a),
-            #[inline(always)]
-            |r2| k.w_lanes::<P, LANES>(r2),
-            #[inline(always)]
-            |_, g| (V4::default(), V4::default(), g.g),
-        );
-        // The self pair (W_aa > 0), which the pairs once leave out: the
-        // filter's summand at b = a (XSPH's is zero).
-        let w0 = k.w_lanes::<P, LANES>(&[0.0; LANES])[0];
-        ubar.par_iter_mut()
-            .zip(corr.par_iter_mut())
-            .zip(q.par_iter().zip(sums.par_iter()))
-            .enumerate()
-            .with_min_len(CHUNK)
-            .for_each(|(a, ((ubar_a, corr_a), (q, s)))| {
-                // lans::filter's arithmetic, V_a W_aa and u_a V_a W_aa.
-                let vw = f.volume[a] * w0;
-                let mut q = *q;
-                q.sum += f.vel[a] * vw;
-                q.weight += vw;
-                terms.finish(&f, &own(&f, 0.0, a), &mut q, *s);
-                *ubar_a = q.ubar;
-                *corr_a = q.correction;
-            });
-        return;
-    }
-    ubar.par_iter_mut()
-        .zip(corr.par_iter_mut())
-        .enumerate()
-        .with_min_len(CHUNK)
-        .for_each(|(a, (ubar_a, corr_a))| {
-            let q = P::run(
-                #[inline(always)]
-                || filtered_of::<P, _, _>(k, &terms, &f, nb, eta2, a),
-            );
-            *ubar_a = q.ubar;
-            *corr_a = q.correction;
-        });
-}
-
-/// The filter pass for one particle.
-#[inline(always)]
-fn filtered_of<P: Path, K: Kernel, T: PairTerm<Filtered>>(
-    k: &K,
-    terms: &T,
-    f: &Fields,
-    nb: &Neighbours,
-    eta2: f64,
-    a: usize,
-) -> Filtered {
-    sum_pairs::<P, _, _>(
-        terms,
-        f,
-        &own(f, 0.0, a),
-        nb,
-        eta2,
-        #[inline(always)]
-        |r2| k.w_lanes::<P, LANES>(r2),
-        #[inline(always)]
-        |_, _, w| (V4::default(), V4::default(), w),
-    )
-}
-
 /// The momentum pass (docs/method.md eq. 7), for every fluid and body particle a:
 ///   acc_a = g [a is fluid] - sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab
 ///           + [VISCOUS] sum_b 2 mu m_b (r_ab . grad_a W_ab) / (rho_a rho_b (r_ab^2 + 0.01 h^2)) u_ab
@@ -727,57 +637,6 @@ fn momentum<P: Path, K: Kernel, T: PairTerm<Vector>>(
                 )
             };
         });
-    ps.acc = acc;
-}
-
-/// The joint sweep of the one-sweep integrator (`Pipeline::joint`): the
-/// continuity pass's d rho_a/dt for every particle and the momentum
-/// pass's du_a/dt for every fluid and body particle, from one walk of the
-/// list, each pair once (`sum_each_pair_once`), each pair's group formed
-/// as the momentum pass forms it (`physics::joint` gives the continuity
-/// terms their own view of it).
-fn joint<P: Path, K: Kernel, T: PairTerm<(f64, Vector)>>(
-    k: &K,
-    terms: T,
-    pl: &Pipeline,
-    ps: &mut Particles,
-    nb: &Neighbours,
-) where
-    T::Sum: Scattered,
-{
-    let (mut drho, mut acc) = (std::mem::take(&mut ps.drho), std::mem::take(&mut ps.acc));
-    let f = pl.fields(ps);
-    let eta2 = crate::physics::eta2(pl.h);
-    let (mut rates, mut sums) = (Vec::new(), Vec::new());
-    sum_each_pair_once::<P, _, _>(
-        &terms,
-        &f,
-        nb,
-        eta2,
-        &mut rates,
-        &mut sums,
-        #[inline(always)]
-        |a| own(&f, f.p_rho2[a], a),
-        #[inline(always)]
-        |r2| k.grad_factor_lanes::<P, LANES>(r2),
-        #[inline(always)]
-        |own, g| momentum_pair(&f, own, &g.b, g.r_ab, g.g),
-    );
-    drho.par_iter_mut()
-        .zip(acc.par_iter_mut())
-        .zip(rates.par_iter_mut().zip(sums.par_iter()))
-        .enumerate()
-        .with_min_len(CHUNK)
-        .for_each(|(a, ((drho, acc), (q, s)))| {
-            terms.finish(&f, &own(&f, f.p_rho2[a], a), q, *s);
-            *drho = q.0;
-            *acc = if boundary::is_fixed(f.kind[a]) {
-                Vector::zeros()
-            } else {
-                q.1
-            };
-        });
-    ps.drho = drho;
     ps.acc = acc;
 }
 

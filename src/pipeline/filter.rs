@@ -1,0 +1,105 @@
+//! The filter pass (LANS's ubar, eq. 15, and XSPH's correction): its
+//! sums over each particle's neighbours, for `Pipeline::filter`.
+
+use super::pairs_once::sum_each_pair_once;
+use super::{own, sum_pairs, Pipeline, CHUNK};
+use crate::dim::Vector;
+use crate::kernel::Kernel;
+use crate::lanes::{Path, Scattered, LANES, V4};
+use crate::neighbours::Neighbours;
+use crate::particles::Particles;
+use crate::physics::lans::Filtered;
+use crate::physics::{Fields, PairTerm};
+use rayon::prelude::*;
+
+/// The filter pass, for every particle a (walls at rest and body
+/// particles at their rigid velocity count as any neighbour):
+///   ubar_a = sum_b V_b u_b W_ab [/ sum_b V_b W_ab if Shepard]      (eq. 15)
+///   xsph_a = epsilon sum_b m_b / rho_bar_ab (u_b - u_a) W_ab       [XSPH]
+/// and the drift correction (ubar_a - u_a if particles move with ubar)
+/// + xsph_a. The self pair is included (W_aa > 0).
+pub(super) fn filter<P: Path, K: Kernel, T: PairTerm<Filtered>>(
+    k: &K,
+    terms: T,
+    pl: &Pipeline,
+    ps: &Particles,
+    nb: &Neighbours,
+    ubar: &mut [Vector],
+    corr: &mut [Vector],
+) where
+    T::Sum: Scattered,
+{
+    let f = pl.fields(ps);
+    let eta2 = crate::physics::eta2(pl.h);
+    if T::MUTUAL && pl.each_pair_once {
+        let (mut q, mut sums) = (Vec::new(), Vec::new());
+        sum_each_pair_once::<P, _, _>(
+            &terms,
+            &f,
+            nb,
+            eta2,
+            &mut q,
+            &mut sums,
+            #[inline(always)]
+            |a| own(&f, 0.0, a),
+            #[inline(always)]
+            |r2| k.w_lanes::<P, LANES>(r2),
+            #[inline(always)]
+            |_, g| (V4::default(), V4::default(), g.g),
+        );
+        // The self pair (W_aa > 0), which the pairs once leave out: the
+        // filter's summand at b = a (XSPH's is zero).
+        let w0 = k.w_lanes::<P, LANES>(&[0.0; LANES])[0];
+        ubar.par_iter_mut()
+            .zip(corr.par_iter_mut())
+            .zip(q.par_iter().zip(sums.par_iter()))
+            .enumerate()
+            .with_min_len(CHUNK)
+            .for_each(|(a, ((ubar_a, corr_a), (q, s)))| {
+                // lans::filter's arithmetic, V_a W_aa and u_a V_a W_aa.
+                let vw = f.volume[a] * w0;
+                let mut q = *q;
+                q.sum += f.vel[a] * vw;
+                q.weight += vw;
+                terms.finish(&f, &own(&f, 0.0, a), &mut q, *s);
+                *ubar_a = q.ubar;
+                *corr_a = q.correction;
+            });
+        return;
+    }
+    ubar.par_iter_mut()
+        .zip(corr.par_iter_mut())
+        .enumerate()
+        .with_min_len(CHUNK)
+        .for_each(|(a, (ubar_a, corr_a))| {
+            let q = P::run(
+                #[inline(always)]
+                || filtered_of::<P, _, _>(k, &terms, &f, nb, eta2, a),
+            );
+            *ubar_a = q.ubar;
+            *corr_a = q.correction;
+        });
+}
+
+/// The filter pass for one particle.
+#[inline(always)]
+fn filtered_of<P: Path, K: Kernel, T: PairTerm<Filtered>>(
+    k: &K,
+    terms: &T,
+    f: &Fields,
+    nb: &Neighbours,
+    eta2: f64,
+    a: usize,
+) -> Filtered {
+    sum_pairs::<P, _, _>(
+        terms,
+        f,
+        &own(f, 0.0, a),
+        nb,
+        eta2,
+        #[inline(always)]
+        |r2| k.w_lanes::<P, LANES>(r2),
+        #[inline(always)]
+        |_, _, w| (V4::default(), V4::default(), w),
+    )
+}
