@@ -105,7 +105,10 @@ compare(#{
 // `splashdown sweep scenarios/water_entry_neutral.rhai`: the boundary
 // models on the neutrally buoyant entry at 10, 7 and 5 mm (issue 15's
 // figures): DBC as published, Adami's walls (no-slip, free-slip, and with
-// delta-SPH), and mDBC (which needs density diffusion).
+// delta-SPH), and mDBC (which needs density diffusion); the last two at
+// c = 60 m/s, where every extrapolating model runs to the end at 5 mm (at
+// c = 40 m/s the water closing over the cylinder meets itself at 7 m/s
+// and compresses by 10 %: docs/method.md §8).
 sweep(#{
     dx: [0.01, 0.007, 0.005],
     variants: [
@@ -114,5 +117,7 @@ sweep(#{
         #{ label: "NS, Adami walls, free slip", model: "ns", boundary: "adami", slip: "free_slip" },
         #{ label: "NS + delta-SPH, Adami walls", model: "ns", boundary: "adami", density_diffusion: "fourtakas" },
         #{ label: "NS + delta-SPH, mDBC walls", model: "ns", boundary: "mdbc", density_diffusion: "fourtakas" },
+        #{ label: "NS, Adami walls, c = 60 m/s", model: "ns", boundary: "adami", c: 60.0 },
+        #{ label: "NS + delta-SPH, mDBC walls, c = 60 m/s", model: "ns", boundary: "mdbc", density_diffusion: "fourtakas", c: 60.0 },
     ],
 });
