@@ -166,6 +166,32 @@ fn first_where(n: usize, hit: impl Fn(usize) -> bool + Sync) -> Option<usize> {
         .find_map_first(|c| (c * CHUNK..((c + 1) * CHUNK).min(n)).find(|&i| hit(i)))
 }
 
+/// What a stop on the density limit measured at particle `i`: whether it
+/// was compressed or stretched, its speed, the fastest fluid particle's,
+/// and the sound speed `c` (m/s) against the rule c >= 10 |u|max
+/// (docs/method.md §7), for the stop's diagnosis.
+pub fn density_hint(ps: &Particles, i: usize, rho0: f64, c: f64) -> String {
+    let state = if ps.rho[i] > rho0 {
+        "compressed"
+    } else {
+        "stretched"
+    };
+    let fastest = (ps.vel.iter().zip(&ps.kind))
+        .filter(|(_, k)| **k == Kind::Fluid)
+        .map(|(u, _)| u.norm())
+        .fold(0.0, f64::max);
+    let rule = 10.0 * fastest;
+    let verdict = if c < rule {
+        format!("below the {rule:.0} m/s that c >= 10 |u|max asks: the sound speed is too low for the flow")
+    } else {
+        format!("which meets c >= 10 |u|max ({rule:.0} m/s), yet the sound speed may still be too low for the flow")
+    };
+    format!(
+        "{state}, moving at {:.2} m/s; the fastest fluid particle moves at {fastest:.2} m/s and c = {c} m/s, {verdict}",
+        ps.vel[i].norm(),
+    )
+}
+
 /// A particle's description for a diagnosis.
 pub fn describe(ps: &Particles, i: usize) -> String {
     let x = ps.pos[i];

@@ -667,13 +667,16 @@ impl Simulation {
         }
         let (dev, at) = (scan.density_deviation, scan.deviation_at);
         if dev > self.max_density_deviation_limit {
+            let (rho0, c) = (self.pipeline.rho0, self.pipeline.c);
+            let hint = at.map(|i| health::density_hint(ps, i, rho0, c));
             let at = at.map(|i| health::describe(ps, i)).unwrap_or_default();
             return Err(Unstable {
                 reason: format!(
-                    "density deviation {:.4} exceeds the limit {} at {at}, {} (the sound speed may be too low for the flow)",
+                    "density deviation {:.4} exceeds the limit {} at {at}, {} ({})",
                     dev,
                     self.max_density_deviation_limit,
-                    self.when()
+                    self.when(),
+                    hint.unwrap_or_default()
                 ),
             });
         }

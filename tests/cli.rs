@@ -506,6 +506,11 @@ fn an_unstable_run_stops_with_a_diagnosis_and_keeps_its_outputs() {
     assert_eq!(summary["status"], "unstable");
     let reason = summary["reason"].as_str().unwrap();
     assert!(reason.contains("exceeds the limit"), "{reason}");
+    // The foot of the collapsing column is compressed, and the diagnosis
+    // names the sound speed against the flow's.
+    assert!(reason.contains("compressed, moving at"), "{reason}");
+    assert!(reason.contains("and c = 4.6 m/s"), "{reason}");
+    assert!(reason.contains("the sound speed is too low"), "{reason}");
     assert!(summary["t_final"].as_f64().unwrap() < 2.0);
     let series = std::fs::read_to_string(out_dir.join("series.csv")).unwrap();
     assert!(series.lines().count() >= 3, "series.csv:\n{series}");
