@@ -181,13 +181,16 @@ pub fn density_hint(ps: &Particles, i: usize, rho0: f64, c: f64) -> String {
         .map(|(u, _)| u.norm())
         .fold(0.0, f64::max);
     let rule = 10.0 * fastest;
+    // c to three decimals, without trailing zeros (40, 4.6, 44.272).
+    let c_shown = format!("{c:.3}");
+    let c_shown = c_shown.trim_end_matches('0').trim_end_matches('.');
     let verdict = if c < rule {
         format!("below the {rule:.0} m/s that c >= 10 |u|max asks: the sound speed is too low for the flow")
     } else {
         format!("which meets c >= 10 |u|max ({rule:.0} m/s), yet the sound speed may still be too low for the flow")
     };
     format!(
-        "{state}, moving at {:.2} m/s; the fastest fluid particle moves at {fastest:.2} m/s and c = {c} m/s, {verdict}",
+        "{state}, moving at {:.2} m/s; the fastest fluid particle moves at {fastest:.2} m/s and c = {c_shown} m/s, {verdict}",
         ps.vel[i].norm(),
     )
 }
