@@ -167,11 +167,15 @@ pub(super) mod testing {
 
     const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];
 
-    /// A fresh directory for one test's output.
+    /// A fresh directory for one test's output, of its own directly under
+    /// the temporary directory. (A parent shared by the tests of a process,
+    /// removed by whichever test emptied it last, raced with a test creating
+    /// its own directory in it: "No such file or directory", 24 December.)
     pub fn scratch_dir(test: &str) -> PathBuf {
-        let dir = std::env::temp_dir()
-            .join(format!("splashdown-plot-tests-{}", std::process::id()))
-            .join(test);
+        let dir = std::env::temp_dir().join(format!(
+            "splashdown-plot-tests-{}-{test}",
+            std::process::id()
+        ));
         std::fs::create_dir_all(&dir).expect("create scratch directory");
         dir
     }
@@ -179,10 +183,6 @@ pub(super) mod testing {
     /// Removes a passing test's output (a failing test leaves it for inspection).
     pub fn clean_up(dir: &Path) {
         std::fs::remove_dir_all(dir).ok();
-        // The per-process parent goes once the last test has emptied it.
-        if let Some(parent) = dir.parent() {
-            std::fs::remove_dir(parent).ok();
-        }
     }
 
     pub fn assert_png(path: &Path) {
