@@ -596,20 +596,7 @@ fn momentum<P: Path, K: Kernel, T: PairTerm<Vector>>(
     let eta2 = crate::physics::eta2(pl.h);
     if T::MUTUAL && pl.each_pair_once {
         let mut sums = Vec::new();
-        sum_each_pair_once::<P, _, _>(
-            &terms,
-            &f,
-            nb,
-            eta2,
-            &mut acc,
-            &mut sums,
-            #[inline(always)]
-            |a| own(&f, f.p_rho2[a], a),
-            #[inline(always)]
-            |r2| k.grad_factor_lanes::<P, LANES>(r2),
-            #[inline(always)]
-            |own, g| momentum_pair(&f, own, &g.b, g.r_ab, g.g),
-        );
+        momentum_sums_once::<P, _, _, _>(k, &terms, &f, nb, eta2, &mut acc, &mut sums);
         acc.par_iter_mut()
             .zip(sums.par_iter())
             .enumerate()
@@ -640,21 +627,45 @@ fn momentum<P: Path, K: Kernel, T: PairTerm<Vector>>(
     ps.acc = acc;
 }
 
-/// u_ab (with the velocities the viscous terms see) and grad_a W_ab of a
-/// group, as the momentum pass (and the joint sweep) forms them.
+/// The momentum pass's sums over each pair of the list once
+/// (`sum_each_pair_once`) into `q` and `s`, for the momentum pass and the
+/// joint sweep alike: a's own values with its P_a/rho_a^2, the kernel's
+/// gradient factor, and each group's u_ab (with the velocities the
+/// viscous terms see) and grad_a W_ab (`momentum_grad`). One function, so
+/// that the joint sweep forms every group as the momentum pass does (the
+/// same bits, `tests/verlet.rs`).
 #[inline(always)]
-fn momentum_pair<P: Path>(
+fn momentum_sums_once<P: Path, K: Kernel, Q: Scattered, T: PairTerm<Q>>(
+    k: &K,
+    terms: &T,
     f: &Fields,
-    own: &Own,
-    b: &Indices<P>,
-    r_ab: V4<P>,
-    g: F4<P>,
-) -> (V4<P>, V4<P>, F4<P>) {
-    (
-        V4::splat(f.vel_seen[own.a]) - b.gather(f.vel_seen),
-        momentum_grad(own.fluid == 1.0, b, r_ab, g, f.kind),
-        F4::splat(0.0),
-    )
+    nb: &Neighbours,
+    eta2: f64,
+    q: &mut Vec<Q>,
+    s: &mut Vec<T::Sum>,
+) where
+    T::Sum: Scattered,
+{
+    sum_each_pair_once::<P, _, _>(
+        terms,
+        f,
+        nb,
+        eta2,
+        q,
+        s,
+        #[inline(always)]
+        |a| own(f, f.p_rho2[a], a),
+        #[inline(always)]
+        |r2| k.grad_factor_lanes::<P, LANES>(r2),
+        #[inline(always)]
+        |own, g| {
+            (
+                V4::splat(f.vel_seen[own.a]) - g.b.gather(f.vel_seen),
+                momentum_grad(own.fluid == 1.0, &g.b, g.r_ab, g.g, f.kind),
+                F4::splat(0.0),
+            )
+        },
+    );
 }
 
 /// grad_a W_ab of a group of the momentum pass. A body particle feels

@@ -2,12 +2,11 @@
 //! docs/method.md eq. 1.7): the continuity and momentum sums in one walk
 //! of the list.
 
-use super::pairs_once::sum_each_pair_once;
-use super::{momentum_pair, own, Pipeline, CHUNK};
+use super::{momentum_sums_once, own, Pipeline, CHUNK};
 use crate::boundary;
 use crate::dim::Vector;
 use crate::kernel::Kernel;
-use crate::lanes::{Path, Scattered, LANES};
+use crate::lanes::{Path, Scattered};
 use crate::neighbours::Neighbours;
 use crate::particles::Particles;
 use crate::physics::PairTerm;
@@ -16,9 +15,9 @@ use rayon::prelude::*;
 /// The joint sweep of the one-sweep integrator (`Pipeline::joint`): the
 /// continuity pass's d rho_a/dt for every particle and the momentum
 /// pass's du_a/dt for every fluid and body particle, from one walk of the
-/// list, each pair once (`sum_each_pair_once`), each pair's group formed
-/// as the momentum pass forms it (`physics::joint` gives the continuity
-/// terms their own view of it).
+/// list, each pair once, each pair's group formed by the momentum pass's
+/// own `momentum_sums_once` (`physics::joint` gives the continuity terms
+/// their own view of it).
 pub(super) fn joint<P: Path, K: Kernel, T: PairTerm<(f64, Vector)>>(
     k: &K,
     terms: T,
@@ -32,20 +31,7 @@ pub(super) fn joint<P: Path, K: Kernel, T: PairTerm<(f64, Vector)>>(
     let f = pl.fields(ps);
     let eta2 = crate::physics::eta2(pl.h);
     let (mut rates, mut sums) = (Vec::new(), Vec::new());
-    sum_each_pair_once::<P, _, _>(
-        &terms,
-        &f,
-        nb,
-        eta2,
-        &mut rates,
-        &mut sums,
-        #[inline(always)]
-        |a| own(&f, f.p_rho2[a], a),
-        #[inline(always)]
-        |r2| k.grad_factor_lanes::<P, LANES>(r2),
-        #[inline(always)]
-        |own, g| momentum_pair(&f, own, &g.b, g.r_ab, g.g),
-    );
+    momentum_sums_once::<P, _, _, _>(k, &terms, &f, nb, eta2, &mut rates, &mut sums);
     drho.par_iter_mut()
         .zip(acc.par_iter_mut())
         .zip(rates.par_iter_mut().zip(sums.par_iter()))
