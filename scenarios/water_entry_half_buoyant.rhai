@@ -27,6 +27,7 @@ let diffusion = param("density_diffusion", "none"); // "none", "molteni" or "fou
 let delta = param("delta", 0.1);                    // delta-SPH coefficient
 let alpha = param("alpha", 0.0);                    // Monaghan artificial viscosity (0: off)
 let xsph_eps = param("xsph", 0.0);                  // XSPH epsilon (0: off)
+let shift = param("shifting", 0.0);                 // particle shifting coefficient A (0: off)
 
 spacing(dx);
 kernel(param("kernel", "gaussian"), param("h_over_dx", 1.2));
@@ -45,6 +46,7 @@ if model_name == "lans" {
 if diffusion != "none" { density_diffusion(diffusion, delta); }
 if alpha > 0.0 { artificial_viscosity(alpha); }
 if xsph_eps > 0.0 { xsph(xsph_eps); }
+if shift > 0.0 { shifting(shift); }
 max_density_deviation(param("max_density_deviation", 0.1));
 
 // The boundary model of the walls and bodies (docs/method.md §3, §8):
@@ -107,7 +109,9 @@ compare(#{
 // and without delta-SPH, and the seed's comparison of NS and LANS (both
 // forms) is repeated with Adami walls, where the gap at the body is gone.
 // The Wendland C2 variant (h = 1.5 dx, support 3 dx) is the configuration
-// measured closest to the experiment at dx = 5 mm (README). The last two
+// measured closest to the experiment at dx = 5 mm (README); with particle
+// shifting (docs/method.md eq. 7.5) it comes closer to BEM and farther
+// from the experiment. The last two
 // take the one-sweep Verlet step (eq. 1.7), which cannot run delta-SPH.
 sweep(#{
     dx: [0.02, 0.014, 0.01, 0.007, 0.005],
@@ -121,6 +125,7 @@ sweep(#{
         #{ label: "NS + delta-SPH, Adami walls", model: "ns", boundary: "adami", density_diffusion: "fourtakas" },
         #{ label: "NS + delta-SPH, mDBC walls", model: "ns", boundary: "mdbc", density_diffusion: "fourtakas" },
         #{ label: "NS + delta-SPH, Adami walls, Wendland C2", model: "ns", boundary: "adami", density_diffusion: "fourtakas", kernel: "wendland", h_over_dx: 1.5 },
+        #{ label: "NS + delta-SPH + shifting, Adami walls, Wendland C2", model: "ns", boundary: "adami", density_diffusion: "fourtakas", kernel: "wendland", h_over_dx: 1.5, shifting: 2.0 },
         #{ label: "LANS, paper form, Adami walls", model: "lans", lans_form: "paper", boundary: "adami" },
         #{ label: "LANS, difference form, Adami walls", model: "lans", lans_form: "difference", boundary: "adami" },
         #{ label: "NS, one-sweep Verlet step", model: "ns", integrator: "verlet" },

@@ -27,6 +27,7 @@ let diffusion = param("density_diffusion", "none"); // "none", "molteni" or "fou
 let delta = param("delta", 0.1);                    // delta-SPH coefficient
 let alpha = param("alpha", 0.0);                    // Monaghan artificial viscosity (0: off)
 let xsph_eps = param("xsph", 0.0);                  // XSPH epsilon (0: off)
+let shift = param("shifting", 0.0);                 // particle shifting coefficient A (0: off)
 
 spacing(dx);
 kernel(param("kernel", "gaussian"), param("h_over_dx", 1.2));
@@ -45,6 +46,7 @@ if model_name == "lans" {
 if diffusion != "none" { density_diffusion(diffusion, delta); }
 if alpha > 0.0 { artificial_viscosity(alpha); }
 if xsph_eps > 0.0 { xsph(xsph_eps); }
+if shift > 0.0 { shifting(shift); }
 max_density_deviation(param("max_density_deviation", 0.1));
 
 // The boundary model of the walls and bodies (docs/method.md §3, §8):
@@ -108,7 +110,9 @@ compare(#{
 // delta-SPH), and mDBC (which needs density diffusion); the last two at
 // c = 60 m/s, where every extrapolating model runs to the end at 5 mm (at
 // c = 40 m/s the water closing over the cylinder meets itself at 7 m/s
-// and compresses by 10 %: docs/method.md §8).
+// and compresses by 10 %: docs/method.md §8); and Adami's walls with
+// delta-SPH and particle shifting (docs/method.md eq. 7.5), which runs to
+// the end at c = 40 m/s.
 sweep(#{
     dx: [0.01, 0.007, 0.005],
     variants: [
@@ -119,5 +123,6 @@ sweep(#{
         #{ label: "NS + delta-SPH, mDBC walls", model: "ns", boundary: "mdbc", density_diffusion: "fourtakas" },
         #{ label: "NS, Adami walls, c = 60 m/s", model: "ns", boundary: "adami", c: 60.0 },
         #{ label: "NS + delta-SPH, mDBC walls, c = 60 m/s", model: "ns", boundary: "mdbc", density_diffusion: "fourtakas", c: 60.0 },
+        #{ label: "NS + delta-SPH + shifting, Adami walls", model: "ns", boundary: "adami", density_diffusion: "fourtakas", shifting: 2.0 },
     ],
 });

@@ -58,6 +58,12 @@ pub trait Kernel: Copy + Send + Sync {
         }
         w
     }
+    /// `w_lanes` and `grad_factor_lanes` of the same values, with the
+    /// same bits (overridden where the two share work).
+    #[inline(always)]
+    fn w_grad_lanes<P: Path, const N: usize>(&self, r2: &[f64; N]) -> ([f64; N], [f64; N]) {
+        (self.w_lanes::<P, N>(r2), self.grad_factor_lanes::<P, N>(r2))
+    }
 }
 
 /// e^x, inlined and branch-free, for the Gaussian in the hot loops (a call
@@ -208,6 +214,15 @@ impl Kernel for Gaussian {
         let e = self.exp_lanes::<P, N>(r2);
         map_lanes::<P, N>(r2, &e, |r2, e| r2.below(self.cut2) * self.norm * e)
     }
+    /// One exponential for both.
+    #[inline(always)]
+    fn w_grad_lanes<P: Path, const N: usize>(&self, r2: &[f64; N]) -> ([f64; N], [f64; N]) {
+        let e = self.exp_lanes::<P, N>(r2);
+        (
+            map_lanes::<P, N>(r2, &e, |r2, e| r2.below(self.cut2) * self.norm * e),
+            map_lanes::<P, N>(r2, &e, |r2, e| r2.below(self.cut2) * self.grad_coef * e),
+        )
+    }
     fn h(&self) -> f64 {
         self.h
     }
@@ -261,6 +276,18 @@ impl Kernel for WendlandC2 {
         let q = r * self.s.inv_h;
         let t = (1.0 - 0.5 * q).max(0.0);
         -5.0 * self.s.norm * t * t * t * self.s.inv_h * self.s.inv_h
+    }
+    /// One square root for both (`w`'s and `grad_factor`'s operations).
+    #[inline(always)]
+    fn w_grad_lanes<P: Path, const N: usize>(&self, r2: &[f64; N]) -> ([f64; N], [f64; N]) {
+        let (mut w, mut g) = ([0.0; N], [0.0; N]);
+        for j in 0..N {
+            let q = r2[j].sqrt() * self.s.inv_h;
+            let t = (1.0 - 0.5 * q).max(0.0);
+            w[j] = self.s.norm * t * t * t * t * (2.0 * q + 1.0);
+            g[j] = -5.0 * self.s.norm * t * t * t * self.s.inv_h * self.s.inv_h;
+        }
+        (w, g)
     }
     fn h(&self) -> f64 {
         self.s.h

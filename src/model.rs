@@ -124,6 +124,8 @@ pub struct Model {
     pub artificial_viscosity: Option<f64>,
     /// XSPH (Monaghan 1989) coefficient epsilon.
     pub xsph: Option<f64>,
+    /// Particle shifting (docs/method.md eq. 7.5): its coefficient A.
+    pub shifting: Option<f64>,
 }
 
 impl Model {
@@ -137,14 +139,17 @@ impl Model {
     }
 
     /// Whether the velocity filter pass runs: LANS needs ubar, XSPH its
-    /// smoothed velocity difference.
+    /// smoothed velocity difference, shifting its concentration gradient.
     pub fn filter_pass(&self) -> bool {
-        self.lans.is_some() || self.xsph.is_some()
+        self.lans.is_some() || self.xsph.is_some() || self.shifting.is_some()
     }
 
-    /// Whether particles drift with a corrected velocity (ubar or XSPH).
+    /// Whether particles drift with a corrected velocity (ubar, XSPH or
+    /// shifting).
     pub fn drift_correction(&self) -> bool {
-        self.xsph.is_some() || self.lans.is_some_and(|l| l.advect == Advect::Ubar)
+        self.xsph.is_some()
+            || self.shifting.is_some()
+            || self.lans.is_some_and(|l| l.advect == Advect::Ubar)
     }
 
     /// A short label of the variant, e.g. "lans(difference, ubar, shepard) + delta-SPH fourtakas 0.1".
@@ -168,6 +173,9 @@ impl Model {
         }
         if let Some(e) = self.xsph {
             s += &format!(" + XSPH {e}");
+        }
+        if let Some(a) = self.shifting {
+            s += &format!(" + shifting {a}");
         }
         s
     }

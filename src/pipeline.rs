@@ -44,7 +44,7 @@ use crate::dim::Vector;
 use crate::kernel::{CubicSpline, Gaussian, Kernel, KernelKind, QuinticSpline, WendlandC2};
 use crate::lanes::{Isa, Path, Scattered, Summed, F4, LANES, V4};
 use crate::model::Model;
-use crate::neighbours::{Indices, Neighbours};
+use crate::neighbours::{Group, Indices, Neighbours};
 use crate::particles::{Kind, Particles};
 use crate::physics::eos::Eos;
 use crate::physics::lans::Filtered;
@@ -165,7 +165,15 @@ impl Pipeline {
             gravity: f.gravity(),
             eos: f.eos,
             model: scene.model,
-            scheme: Scheme::new(&scene.model, res.h, f.rho0, f.c, f.mu, f.gravity()),
+            scheme: Scheme::new(
+                &scene.model,
+                res.h,
+                scene.kernel.w(res.h, res.dx),
+                f.rho0,
+                f.c,
+                f.mu,
+                f.gravity(),
+            ),
             boundary: boundary::Boundary::new(scene),
             bodies: !scene.bodies.is_empty(),
             p_rho2: Vec::new(),
@@ -522,7 +530,13 @@ fn density_rate_of<P: Path, K: Kernel, T: PairTerm<f64>>(
         #[inline(always)]
         |r2| k.grad_factor_lanes::<P, LANES>(r2),
         #[inline(always)]
-        |b, r_ab, g| (V4::splat(own.u) - b.gather(f.vel), r_ab * g, F4::splat(0.0)),
+        |g| {
+            (
+                V4::splat(own.u) - g.b.gather(f.vel),
+                g.r_ab * g.g,
+                F4::splat(0.0),
+            )
+        },
     )
 }
 
@@ -541,7 +555,7 @@ fn sum_pairs<P: Path, Q: Summed, T: PairTerm<Q>>(
     nb: &Neighbours,
     eta2: f64,
     kernel: impl Fn(&[f64; LANES]) -> [f64; LANES],
-    pair: impl Fn(&Indices<P>, V4<P>, F4<P>) -> (V4<P>, V4<P>, F4<P>),
+    pair: impl Fn(&Group<P>) -> (V4<P>, V4<P>, F4<P>),
 ) -> Q {
     let mut q = Q::Lanes::<P>::default();
     let mut s = <T::Sum as Summed>::Lanes::<P>::default();
@@ -552,7 +566,7 @@ fn sum_pairs<P: Path, Q: Summed, T: PairTerm<Q>>(
         T::READS_INV_R2.then_some(eta2),
         #[inline(always)]
         |g| {
-            let (u_ab, grad, w) = pair(&g.b, g.r_ab, g.g);
+            let (u_ab, grad, w) = pair(g);
             let p = Pair {
                 b: g.b,
                 r_ab: g.r_ab,

@@ -51,7 +51,8 @@ fn lans_water_entry_is_identical_on_one_and_two_threads() {
 }
 
 /// Every optional term at once: the difference form with a Shepard filter,
-/// particles moving with ubar, delta-SPH, artificial viscosity and XSPH.
+/// particles moving with ubar, delta-SPH, artificial viscosity, XSPH and
+/// particle shifting.
 #[test]
 fn every_model_term_is_identical_on_one_and_two_threads() {
     same_for_one_and_two_threads(
@@ -67,6 +68,7 @@ fn every_model_term_is_identical_on_one_and_two_threads() {
             "density_diffusion=fourtakas",
             "alpha=0.01",
             "xsph=0.5",
+            "shifting=2",
         ],
     );
 }

@@ -8,7 +8,7 @@
 
 mod common;
 
-use splashdown::kernel::{Gaussian, Kernel};
+use splashdown::kernel::{Gaussian, Kernel, WendlandC2};
 use splashdown::lanes::{Avx2, Isa, Path, Portable, LANES};
 use splashdown::simulation::Simulation;
 
@@ -18,6 +18,50 @@ fn have_avx2() -> bool {
         eprintln!("this CPU has no AVX2: the vector path is not compared");
     }
     yes
+}
+
+/// `w_grad_lanes` (the filter pass's kernel where particle shifting reads
+/// the gradient) of kernel `k` on path `P`: the very bits of `w_lanes` and
+/// `grad_factor_lanes`, over the support and beyond.
+fn combined_gives_the_separate_bits<K: Kernel, P: Path>(k: &K, name: &str) {
+    let n = 4_000;
+    for i in (0..n).step_by(LANES) {
+        let r2: [f64; LANES] = std::array::from_fn(|j| {
+            let r = 1.1 * k.support() * (i + j) as f64 / n as f64;
+            r * r
+        });
+        let (w, g) = k.w_grad_lanes::<P, LANES>(&r2);
+        let (w1, g1) = (
+            k.w_lanes::<P, LANES>(&r2),
+            k.grad_factor_lanes::<P, LANES>(&r2),
+        );
+        for j in 0..LANES {
+            assert_eq!(
+                w[j].to_bits(),
+                w1[j].to_bits(),
+                "{name} w at r2 = {}",
+                r2[j]
+            );
+            assert_eq!(
+                g[j].to_bits(),
+                g1[j].to_bits(),
+                "{name} grad at r2 = {}",
+                r2[j]
+            );
+        }
+    }
+}
+
+#[test]
+fn the_kernel_value_and_gradient_together_give_their_separate_bits() {
+    let h = 0.006;
+    let (g, w) = (Gaussian::new(h), WendlandC2::new(h));
+    combined_gives_the_separate_bits::<_, Portable>(&g, "gaussian, portable");
+    combined_gives_the_separate_bits::<_, Portable>(&w, "wendland, portable");
+    if have_avx2() {
+        combined_gives_the_separate_bits::<_, Avx2>(&g, "gaussian, avx2");
+        combined_gives_the_separate_bits::<_, Avx2>(&w, "wendland, avx2");
+    }
 }
 
 /// The lane-wise Gaussian on each path against the scalar kernel, over

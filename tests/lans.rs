@@ -415,3 +415,106 @@ fn xsph_corrects_nothing_in_uniform_flow_and_carries_no_momentum() {
         total.norm()
     );
 }
+
+/// The drift correction of every particle after a filter pass.
+fn drift_correction(sim: &mut Simulation) -> Vec<Vector> {
+    sim.pipeline.filter(&sim.particles, &sim.neighbours);
+    sim.pipeline.state.drift_correction.clone()
+}
+
+/// Particle shifting (eq. 7.5) on the lattice in uniform flow: no particle
+/// moves off its site where its support is full, nor in the surface row
+/// (its shift, normal to the surface, is projected out; away from the
+/// corners, where the lattice is not symmetric about the normal). (Between
+/// the two, where the surface cuts less than 1.5 % of the support, a
+/// particle is not treated as one of the surface, and the cut pulls it
+/// outward a little.) A particle displaced from its site is sent back
+/// towards it, along the displacement; at rest nothing shifts.
+#[test]
+fn shifting_keeps_a_lattice_and_restores_a_displaced_particle() {
+    let u = Vector::new(1.3, -0.7);
+    let mut sim = square("shifting(2.0);");
+    set_velocity(&mut sim, |_| u);
+    let du = drift_correction(&mut sim);
+    let scale = 2.0 * u.norm(); // A |u|: the shift of a fully one-sided support
+    let ps = &sim.particles;
+    let corner = |x: &Vector| {
+        let (ex, ey) = (x.x.min(SIDE - x.x), x.y.min(SIDE - x.y));
+        ex < 4.0 * H && ey < 4.0 * H
+    };
+    let (mut full, mut surface) = (0.0f64, 0.0f64);
+    for (x, du) in ps.pos.iter().zip(&du) {
+        let (x, d) = (*x, du.norm());
+        if depth(&x) > 3.0 * H {
+            full = full.max(d);
+        } else if depth(&x) < DX && !corner(&x) {
+            surface = surface.max(d);
+        }
+    }
+    assert!(
+        full < 1e-10 * scale,
+        "full support: a shift of {full:.3e} m/s"
+    );
+    assert!(
+        surface < 1e-10 * scale,
+        "surface row: a shift of {surface:.3e} m/s"
+    );
+
+    // One interior particle moved by 0.2 dx along x (the lattice's mirror
+    // line through it keeps the shift along x too; the list's
+    // build reorders the particles: it is found again by its position).
+    let nearest = |ps: &splashdown::particles::Particles, x: Vector| {
+        (0..ps.len())
+            .min_by(|&i, &j| (ps.pos[i] - x).norm().total_cmp(&(ps.pos[j] - x).norm()))
+            .unwrap()
+    };
+    let site = ps.pos[nearest(ps, Vector::new(0.5, 0.5))];
+    let e = Vector::new(1.0, 0.0);
+    let moved = site + e * (0.2 * DX);
+    let i = nearest(&sim.particles, site);
+    sim.particles.pos[i] = moved;
+    let support = sim.pipeline.support();
+    let (list, _) = Neighbours::build(&mut sim.particles, support);
+    sim.neighbours = list;
+    let centre = nearest(&sim.particles, moved);
+    let du = drift_correction(&mut sim);
+    let back = -du[centre].dot(&e);
+    let aside = (du[centre] + e * back).norm();
+    assert!(back > 0.01 * scale, "displaced: shift {:?}", du[centre]);
+    assert!(aside < 1e-10 * scale, "displaced: {aside:.3e} m/s across");
+
+    set_velocity(&mut sim, |_| Vector::zeros());
+    let worst = drift_correction(&mut sim)
+        .iter()
+        .map(|d| d.norm())
+        .fold(0.0, f64::max);
+    assert_eq!(worst, 0.0, "at rest");
+}
+
+/// At a free surface, shifting keeps only the part along the surface: in
+/// a disordered square, the top rows (within 2h of the surface and away
+/// from the corners) shift sideways but not up or down, while the
+/// interior shifts in both directions.
+#[test]
+fn shifting_moves_free_surface_particles_only_along_the_surface() {
+    let mut sim = square("shifting(2.0);");
+    disorder(&mut sim, 7);
+    let du = drift_correction(&mut sim);
+    let ps = &sim.particles;
+    let (mut top, mut inner) = ((0.0f64, 0.0f64), (0.0f64, 0.0f64));
+    for (&x, du) in ps.pos.iter().zip(&du) {
+        let (d, n) = (du.x.abs(), du.y.abs());
+        if SIDE - x.y < 0.75 * DX && x.x > 4.0 * H && x.x < SIDE - 4.0 * H {
+            top = (top.0.max(d), top.1.max(n));
+        } else if depth(&x) > 4.0 * H {
+            inner = (inner.0.max(d), inner.1.max(n));
+        }
+    }
+    assert!(top.0 > 0.0 && inner.0 > 0.0 && inner.1 > 0.0);
+    assert!(
+        top.1 < 0.2 * top.0,
+        "the top row shifts {:.3e} m/s vertically against {:.3e} along",
+        top.1,
+        top.0
+    );
+}

@@ -43,7 +43,7 @@ type Case<'a> = (&'a str, &'a [(&'a str, &'a str)], usize);
 
 #[test]
 fn each_pair_once_gives_the_full_gathers_sums_to_round_off() {
-    let cases: [Case; 8] = [
+    let cases: [Case; 9] = [
         // A body in the water, DBC, the seed's terms.
         ("water_entry_half_buoyant.rhai", &[("dx", "0.02")], 400),
         // With Fourtakas diffusion and artificial viscosity.
@@ -94,7 +94,7 @@ fn each_pair_once_gives_the_full_gathers_sums_to_round_off() {
             400,
         ),
         // The filter Shepard-normalised, particles moving with ubar, and
-        // XSPH in the same pass.
+        // XSPH and shifting in the same pass.
         (
             "water_entry_half_buoyant.rhai",
             &[
@@ -103,6 +103,20 @@ fn each_pair_once_gives_the_full_gathers_sums_to_round_off() {
                 ("shepard", "true"),
                 ("advect", "ubar"),
                 ("xsph", "0.5"),
+                ("shifting", "2"),
+            ],
+            400,
+        ),
+        // Particle shifting (the filter pass with the kernel's gradient),
+        // with the Wendland kernel and Adami walls.
+        (
+            "water_entry_half_buoyant.rhai",
+            &[
+                ("dx", "0.02"),
+                ("shifting", "2"),
+                ("kernel", "wendland"),
+                ("h_over_dx", "1.5"),
+                ("boundary", "adami"),
             ],
             400,
         ),

@@ -23,8 +23,9 @@ const DAM: (&str, &[&str]) = (
 );
 
 /// The half-buoyant water entry, coarse (dx = 20 mm), with the LANS filter
-/// and the drift with the filtered velocity: a body, the filter's state and
-/// the drift correction all carried across the restart.
+/// and the drift with the filtered velocity and particle shifting: a body,
+/// the filter's state and the drift correction all carried across the
+/// restart.
 const ENTRY: (&str, &[&str]) = (
     "water_entry_half_buoyant.rhai",
     &[
@@ -35,6 +36,7 @@ const ENTRY: (&str, &[&str]) = (
         "advect=ubar",
         "boundary=mdbc",
         "density_diffusion=fourtakas",
+        "shifting=2",
     ],
 );
 

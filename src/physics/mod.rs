@@ -37,6 +37,7 @@ pub mod joint;
 pub mod lans;
 pub mod pressure;
 pub mod scheme;
+pub mod shifting;
 pub mod viscosity;
 pub mod xsph;
 
@@ -100,7 +101,8 @@ pub struct Pair<P: Path> {
     /// factor (grad_a W_ab = r_ab g before the momentum pass's mask), or
     /// W_ab in the filter pass.
     pub g: F4<P>,
-    /// W_ab (the filter pass; zero in the others).
+    /// W_ab (the filter pass; zero in the others). The filter pass also
+    /// fills `grad` where a term reads it (`PairTerm::READS_GRADIENT`).
     pub w: F4<P>,
     /// 1 / (r_ab^2 + eta^2), eta^2 = 0.01 h^2 (`eta2`), where one of the
     /// pass's terms reads it (`PairTerm::READS_INV_R2`; zero otherwise):
@@ -130,6 +132,9 @@ pub trait PairTerm<Q: Summed>: Copy + Send + Sync {
     const READS_VOLUME: bool = false;
     /// Whether the term reads `Pair::inv_r2_eta2` (the pass computes it).
     const READS_INV_R2: bool = false;
+    /// Whether a filter-pass term reads `Pair::grad` as well as `Pair::w`
+    /// (the pass then evaluates the kernel's gradient too).
+    const READS_GRADIENT: bool = false;
     /// Whether the term gives, with the summands of the pairs (a, b), those
     /// of the pairs (b, a) (`mutual`): a pass whose terms all do takes each
     /// pair of the list once (`crate::pipeline`).
@@ -185,6 +190,7 @@ impl<Q: Summed, A: PairTerm<Q>, B: PairTerm<Q>> PairTerm<Q> for (A, B) {
     type Sum = (A::Sum, B::Sum);
     const READS_VOLUME: bool = A::READS_VOLUME || B::READS_VOLUME;
     const READS_INV_R2: bool = A::READS_INV_R2 || B::READS_INV_R2;
+    const READS_GRADIENT: bool = A::READS_GRADIENT || B::READS_GRADIENT;
     const MUTUAL: bool = A::MUTUAL && B::MUTUAL;
     fn names(&self, out: &mut Vec<&'static str>) {
         self.0.names(out);

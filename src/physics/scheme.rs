@@ -10,6 +10,7 @@ use super::artificial_viscosity::ArtificialViscosity;
 use super::diffusion::DensityDiffusion;
 use super::gravity::Gravity;
 use super::lans::{Filter, LansTerm};
+use super::shifting::Shifting;
 use super::viscosity::Viscosity;
 use super::xsph::Xsph;
 use super::PairTerm;
@@ -34,7 +35,7 @@ macro_rules! filter_terms {
         $crate::with_terms!(
             $s.filter
                 .unwrap_or($crate::physics::lans::Filter::new(None)),
-            [$s.xsph],
+            [$s.xsph, $s.shifting],
             |$t| $body
         )
     };
@@ -76,9 +77,11 @@ macro_rules! joint_terms {
 pub struct Scheme {
     /// Continuity pass (eq. 6 is always there).
     pub diffusion: Option<DensityDiffusion>,
-    /// Filter pass (LANS or XSPH): eq. 15, then XSPH.
+    /// Filter pass (LANS, XSPH or shifting): eq. 15, then XSPH, then
+    /// shifting.
     pub filter: Option<Filter>,
     pub xsph: Option<Xsph>,
+    pub shifting: Option<Shifting>,
     /// Momentum pass (the pressure term is always there, gravity last).
     pub viscosity: Option<Viscosity>,
     pub artificial_viscosity: Option<ArtificialViscosity>,
@@ -88,14 +91,20 @@ pub struct Scheme {
 
 impl Scheme {
     /// The scheme of `model` for a fluid of reference density `rho0`,
-    /// sound speed `c`, viscosity `mu` and gravity `g`, at smoothing length `h`.
-    pub fn new(model: &Model, h: f64, rho0: f64, c: f64, mu: f64, g: Vector) -> Self {
+    /// sound speed `c`, viscosity `mu` and gravity `g`, at smoothing length `h`,
+    /// with the kernel's value `w_dx` at the initial spacing.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(model: &Model, h: f64, w_dx: f64, rho0: f64, c: f64, mu: f64, g: Vector) -> Self {
         Scheme {
             diffusion: model
                 .density_diffusion
                 .map(|d| DensityDiffusion::new(d, h, rho0, c, g)),
             filter: model.filter_pass().then(|| Filter::new(model.lans)),
             xsph: model.xsph.map(|epsilon| Xsph { epsilon }),
+            shifting: model.shifting.map(|a| Shifting {
+                a_h: a * h,
+                inv_w_dx: 1.0 / w_dx,
+            }),
             viscosity: Viscosity::new(mu),
             artificial_viscosity: model
                 .artificial_viscosity

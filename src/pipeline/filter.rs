@@ -5,8 +5,8 @@ use super::pairs_once::sum_each_pair_once;
 use super::{own, sum_pairs, Pipeline, CHUNK};
 use crate::dim::Vector;
 use crate::kernel::Kernel;
-use crate::lanes::{Path, Scattered, LANES, V4};
-use crate::neighbours::Neighbours;
+use crate::lanes::{Path, Scattered, F4, LANES, V4};
+use crate::neighbours::{Group, Neighbours};
 use crate::particles::Particles;
 use crate::physics::lans::Filtered;
 use crate::physics::{Fields, PairTerm};
@@ -16,8 +16,9 @@ use rayon::prelude::*;
 /// particles at their rigid velocity count as any neighbour):
 ///   ubar_a = sum_b V_b u_b W_ab [/ sum_b V_b W_ab if Shepard]      (eq. 15)
 ///   xsph_a = epsilon sum_b m_b / rho_bar_ab (u_b - u_a) W_ab       [XSPH]
+///   shift_a = -A h |u_a| P_a sum_b V_b [..] grad_a W_ab    [shifting, eq. 7.5]
 /// and the drift correction (ubar_a - u_a if particles move with ubar)
-/// + xsph_a. The self pair is included (W_aa > 0).
+/// + xsph_a + shift_a. The self pair is included (W_aa > 0).
 pub(super) fn filter<P: Path, K: Kernel, T: PairTerm<Filtered>>(
     k: &K,
     terms: T,
@@ -43,9 +44,9 @@ pub(super) fn filter<P: Path, K: Kernel, T: PairTerm<Filtered>>(
             #[inline(always)]
             |a| own(&f, 0.0, a),
             #[inline(always)]
-            |r2| k.w_lanes::<P, LANES>(r2),
+            |r2| value::<P, _, T>(k, r2),
             #[inline(always)]
-            |_, g| (V4::default(), V4::default(), g.g),
+            |_, g| with_gradient::<P, _, T>(k, g),
         );
         // The self pair (W_aa > 0), which the pairs once leave out: the
         // filter's summand at b = a (XSPH's is zero).
@@ -98,8 +99,41 @@ fn filtered_of<P: Path, K: Kernel, T: PairTerm<Filtered>>(
         nb,
         eta2,
         #[inline(always)]
-        |r2| k.w_lanes::<P, LANES>(r2),
+        |r2| value::<P, _, T>(k, r2),
         #[inline(always)]
-        |_, _, w| (V4::default(), V4::default(), w),
+        |g| with_gradient::<P, _, T>(k, g),
     )
+}
+
+/// The kernel factor the neighbour walk evaluates for the filter pass:
+/// W_ab, or nothing where a term also reads the gradient
+/// (`PairTerm::READS_GRADIENT`, particle shifting), whose value and
+/// gradient `with_gradient` then evaluates together.
+#[inline(always)]
+fn value<P: Path, K: Kernel, T: PairTerm<Filtered>>(k: &K, r2: &[f64; LANES]) -> [f64; LANES] {
+    if T::READS_GRADIENT {
+        [0.0; LANES]
+    } else {
+        k.w_lanes::<P, LANES>(r2)
+    }
+}
+
+/// A group's (u_ab, grad_a W_ab, W_ab) for the filter pass's terms (u_ab
+/// is not read): W_ab as `value` gave it, with a zero gradient, or, where
+/// a term reads the gradient, both evaluated here (zero in the lanes that
+/// pad the group, as the walk zeroes `value`'s).
+#[inline(always)]
+fn with_gradient<P: Path, K: Kernel, T: PairTerm<Filtered>>(
+    k: &K,
+    g: &Group<P>,
+) -> (V4<P>, V4<P>, F4<P>) {
+    if T::READS_GRADIENT {
+        let (mut w, mut gf) = k.w_grad_lanes::<P, LANES>(&g.r2.0);
+        for j in g.len..LANES {
+            (w[j], gf[j]) = (0.0, 0.0);
+        }
+        (V4::default(), g.r_ab * F4::new(gf), F4::new(w))
+    } else {
+        (V4::default(), V4::default(), g.g)
+    }
 }

@@ -105,7 +105,7 @@ use Forms::{Own, Positive};
 
 /// Every function of the scene language, and how it is registered: the
 /// one list of them (for registration, suggestions and docs).
-const TABLE: [(&str, Forms); 42] = [
+const TABLE: [(&str, Forms); 43] = [
     ("param", Own(param::param)),
     (
         "spacing",
@@ -148,6 +148,13 @@ const TABLE: [(&str, Forms); 42] = [
         },
     ),
     ("xsph", Own(model::xsph)),
+    (
+        "shifting",
+        Positive {
+            arg: "coefficient",
+            set: |b, v, _| b.model.shifting = Some(v),
+        },
+    ),
     ("boundary", Own(boundary::boundary)),
     ("tank", Own(geometry::tank)),
     ("tank_motion", Own(motion::tank_motion)),
