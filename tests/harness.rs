@@ -974,3 +974,73 @@ fn the_report_opens_in_a_browser_with_every_image_loaded() {
         &dom[..dom.len().min(500)]
     );
 }
+
+/// A run that stops keeps, in `sweep.csv`, its error over a reference it
+/// met at every point (the reference ends before the stop), and not over
+/// one that goes on past the stop; `sweep.md` marks the kept error. The
+/// case: a block of water falling freely, no tank, out of a domain whose
+/// floor lies 6 cm under it (out after about 0.11 s), compared in kinetic
+/// energy with 1/2 M (g t)^2 up to 0.05 s and up to 0.2 s.
+#[test]
+fn a_stopped_run_keeps_its_error_over_a_reference_it_completed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mass = 1000.0 * 0.4 * 0.2; // kg per metre of span (the curve's own scale)
+    let write_reference = |name: &str, t_last: f64| {
+        let mut text = String::from("# free fall of the block: 1/2 M (g t)^2\nt,ke\n");
+        let n = 5;
+        for i in 1..=n {
+            let t = t_last * i as f64 / n as f64;
+            text += &format!("{t},{}\n", 0.5 * mass * (9.81 * t) * (9.81 * t));
+        }
+        write(tmp.path(), name, &text);
+    };
+    write_reference("short.csv", 0.05);
+    write_reference("long.csv", 0.2);
+    let scene = write(
+        tmp.path(),
+        "fall.rhai",
+        r#"
+spacing(param("dx", 0.02));
+gravity(0.0, -9.81);
+sound_speed(20.0);
+fluid_block(0.0, 0.0, 0.4, 0.2);
+domain(-1.0, -0.05, 1.4, 1.0);
+run_until(0.3);
+output_every(0.005);
+compare(#{ quantity: "kinetic_energy", file: "short.csv", t_column: "t", value_column: "ke", unit: "J" });
+compare(#{ quantity: "kinetic_energy", file: "long.csv", t_column: "t", value_column: "ke", unit: "J" });
+"#,
+    );
+    let out = tmp.path().join("out");
+    let o = splashdown(&[
+        "sweep",
+        scene.to_str().unwrap(),
+        "--vary",
+        "dx=0.02",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let (header, rows) = read_csv(&out.join("sweep.csv"));
+    assert_eq!(rows.len(), 1, "{}", stderr(&o));
+    let row = &rows[0];
+    assert_eq!(cell(&header, row, "status"), "unstable", "{}", stderr(&o));
+    assert!(cell(&header, row, "reason").contains("left the domain"));
+    // The kept error is the run's own, over all five points.
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join(cell(&header, row, "run")).join("summary.json")).unwrap(),
+    )
+    .unwrap();
+    let own = summary["errors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["reference"] == "short" && e["metric"] == "rms")
+        .unwrap();
+    assert_eq!(own["points"], 5);
+    let short: f64 = cell(&header, row, "err_short_rms").parse().unwrap();
+    let want = own["value"].as_f64().unwrap();
+    assert!((short - want).abs() <= 1e-6 * want, "{short} vs {want}");
+    assert_eq!(cell(&header, row, "err_long_rms"), "");
+    let md = std::fs::read_to_string(out.join("sweep.md")).unwrap();
+    assert!(md.contains(" * |"), "{md}");
+}

@@ -30,7 +30,10 @@ pub struct Row {
     pub particles_total: usize,
     pub particle_steps_per_second: f64,
     /// (column `err_<reference>_<metric>`, value, unit); NaN for a run that
-    /// went unstable (an error over part of the run does not compare).
+    /// went unstable (an error over part of the run does not compare),
+    /// unless it stopped after the reference's last point (complete over
+    /// it: `run::complete_references`). The plots and the convergence
+    /// fits take healthy runs only.
     pub errors: Vec<(String, f64, String)>,
     pub reason: String,
 }
@@ -88,6 +91,13 @@ impl Case for Planned {
             q.dedup();
             q.len() > 1
         };
+        // A run that stopped keeps the errors over references it met in
+        // full (`complete_references`); the others do not compare.
+        let complete = if outcome.healthy {
+            Vec::new()
+        } else {
+            crate::run::complete_references(&self.scene, s.t_final)
+        };
         let errors = s
             .errors
             .iter()
@@ -97,7 +107,9 @@ impl Case for Planned {
                 } else {
                     format!("err_{}_{}", e.reference, e.metric)
                 };
-                let value = if outcome.healthy { e.value } else { f64::NAN };
+                let kept =
+                    outcome.healthy || (e.measured.is_none() && complete.contains(&e.reference));
+                let value = if kept { e.value } else { f64::NAN };
                 (column, value, e.unit.clone())
             })
             .collect();

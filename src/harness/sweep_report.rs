@@ -366,9 +366,10 @@ pub fn report(rows: &[Row], about: &About, dir: &Path) -> String {
             "{} | {} | {:.1} | {} | {:.3e} |",
             r.status, r.steps, r.wall_seconds, r.particles_total, r.particle_steps_per_second
         );
+        let mark = if r.healthy() { "" } else { " *" };
         for (c, u) in &cols {
             match r.error(c) {
-                Some(v) => s += &format!(" {:.2} |", shown(v, u).0),
+                Some(v) => s += &format!(" {:.2}{mark} |", shown(v, u).0),
                 None => s += " — |",
             }
         }
@@ -376,7 +377,7 @@ pub fn report(rows: &[Row], about: &About, dir: &Path) -> String {
     }
     let unstable: Vec<&Row> = rows.iter().filter(|r| !r.healthy()).collect();
     if !unstable.is_empty() {
-        s += "\nUnstable runs:\n\n";
+        s += "\nUnstable runs (an error marked * is that of a run that stopped after the reference's last point, complete over it; the plots and the convergence fits leave it out):\n\n";
         for r in unstable {
             s += &format!("- `{}`: {}\n", r.run, r.reason);
         }

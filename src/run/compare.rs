@@ -75,6 +75,21 @@ pub fn comparison_errors(scene: &Scene, run: Columns) -> Result<Vec<ErrorEntry>,
     Ok(errors_of(&compared(scene, run)?))
 }
 
+/// The names of the reference datasets a run that ended at reported time
+/// `t_final` has met at every point it would have met running to the
+/// scene's end: those with no point after `t_final` and up to the end. (A
+/// run that stopped early is complete over them: its error there is the
+/// error of the run as far as the reference goes.) A file that cannot be
+/// read counts as not met.
+pub fn complete_references(scene: &Scene, t_final: f64) -> Vec<String> {
+    let t_end = scene.run.t_end;
+    (scene.comparisons.iter())
+        .filter_map(|c| Reference::load(c).ok())
+        .filter(|r| !r.points.iter().any(|&(t, _)| t > t_final && t <= t_end))
+        .map(|r| r.name)
+        .collect()
+}
+
 /// The rms and largest error of each comparison with points in the run's span.
 fn errors_of(compared: &[Compared]) -> Vec<ErrorEntry> {
     let mut errors = Vec::new();
