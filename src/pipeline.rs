@@ -128,8 +128,9 @@ pub struct Pipeline {
     /// (scratch).
     volume: Vec<f64>,
     /// The filtered velocity ubar (eq. 15) per particle, written by the
-    /// filter pass (empty when it does not run; scratch, read by the
-    /// momentum pass that follows).
+    /// filter pass (empty when it does not run, zero when it runs for XSPH
+    /// or shifting alone; scratch, read by the LANS term of the momentum
+    /// pass that follows).
     pub ubar: Vec<Vector>,
     /// What the terms carry between steps.
     pub state: TermState,

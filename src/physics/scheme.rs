@@ -29,13 +29,13 @@ macro_rules! continuity_terms {
 }
 
 /// Runs `$body` with `$t` bound to the terms of the filter pass (run only
-/// when `$s.filter` is set).
+/// when `$s.filter` is set): the filter of eq. 15 where LANS reads ubar
+/// (XSPH and shifting alone do not), then XSPH, then shifting.
 macro_rules! filter_terms {
     ($s:expr, |$t:ident| $body:expr) => {
         $crate::with_terms!(
-            $s.filter
-                .unwrap_or($crate::physics::lans::Filter::new(None)),
-            [$s.xsph, $s.shifting],
+            (),
+            [$s.filter.filter(|f| f.lans.is_some()), $s.xsph, $s.shifting],
             |$t| $body
         )
     };
@@ -121,7 +121,9 @@ impl Scheme {
         continuity_terms!(self, |terms| terms.names(&mut t));
         t.push("eos");
         if self.filter.is_some() {
-            filter_terms!(self, |terms| terms.names(&mut t));
+            filter_terms!(self, |terms| {
+                PairTerm::<super::lans::Filtered>::names(&terms, &mut t)
+            });
         }
         momentum_terms!(self, |terms| terms.names(&mut t));
         t
