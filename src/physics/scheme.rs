@@ -77,8 +77,8 @@ macro_rules! joint_terms {
 pub struct Scheme {
     /// Continuity pass (eq. 6 is always there).
     pub diffusion: Option<DensityDiffusion>,
-    /// Filter pass (LANS, XSPH or shifting): eq. 15, then XSPH, then
-    /// shifting.
+    /// Filter pass (LANS, XSPH or shifting): eq. 15 (summed with LANS
+    /// only), then XSPH, then shifting.
     pub filter: Option<Filter>,
     pub xsph: Option<Xsph>,
     pub shifting: Option<Shifting>,

@@ -1,5 +1,6 @@
-//! The filter pass (LANS's ubar, eq. 15, and XSPH's correction): its
-//! sums over each particle's neighbours, for `Pipeline::filter`.
+//! The filter pass (LANS's ubar, eq. 15, and the drift corrections of
+//! XSPH and particle shifting, eqs. 7.4-7.5): its sums over each
+//! particle's neighbours, for `Pipeline::filter`.
 
 use super::pairs_once::sum_each_pair_once;
 use super::{own, sum_pairs, Pipeline, CHUNK};
@@ -14,7 +15,7 @@ use rayon::prelude::*;
 
 /// The filter pass, for every particle a (walls at rest and body
 /// particles at their rigid velocity count as any neighbour):
-///   ubar_a = sum_b V_b u_b W_ab [/ sum_b V_b W_ab if Shepard]      (eq. 15)
+///   ubar_a = sum_b V_b u_b W_ab [/ sum_b V_b W_ab if Shepard]      (eq. 15) [LANS]
 ///   xsph_a = epsilon sum_b m_b / rho_bar_ab (u_b - u_a) W_ab       [XSPH]
 ///   shift_a = -A h |u_a| P_a sum_b V_b [..] grad_a W_ab    [shifting, eq. 7.5]
 /// and the drift correction (ubar_a - u_a if particles move with ubar)
