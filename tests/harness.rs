@@ -460,6 +460,7 @@ fn the_stability_suite_loads_and_has_every_case_it_documents() {
         "entry_variants-lans_difference",
         "entry_variants-ns_fourtakas",
         "entry_variants-ns_artificial_viscosity",
+        "entry_variants-ns_shifting",
     ] {
         assert!(names.contains(&want), "no case {want} in {names:?}");
     }

@@ -17,6 +17,7 @@ let shepard = param("shepard", false);
 let diffusion = param("density_diffusion", "none");
 let alpha = param("alpha", 0.0);
 let xsph_eps = param("xsph", 0.0);
+let shift = param("shifting", 0.0);
 
 spacing(dx);
 density(1000.0);
@@ -31,6 +32,7 @@ if model_name == "lans" {
 if diffusion != "none" { density_diffusion(diffusion, 0.1); }
 if alpha > 0.0 { artificial_viscosity(alpha); }
 if xsph_eps > 0.0 { xsph(xsph_eps); }
+if shift > 0.0 { shifting(shift); }
 
 tank(-1.0, -0.5, 1.0, 0.3);
 fluid_block(-1.0, -0.5, 1.0, 0.0);
@@ -52,6 +54,7 @@ variant(#{ name: "ns_fourtakas", set: #{ density_diffusion: "fourtakas" } });
 variant(#{ name: "ns_molteni", set: #{ density_diffusion: "molteni" } });
 variant(#{ name: "ns_artificial_viscosity", set: #{ alpha: 0.01 } });
 variant(#{ name: "ns_xsph", set: #{ xsph: 0.5 } });
+variant(#{ name: "ns_shifting", set: #{ shifting: 2.0 } });
 // The seed's LANS term as written pushes free-surface particles outward
 // (it is of order |u|^2 / h where the kernel support is cut); at D/dx = 22
 // the splash sheet's density deviation passes 10 % about 30 ms after entry
