@@ -34,25 +34,27 @@ pub const R: f64 = 0.2;
 /// with 1.97, 8.5 mm.)
 pub const SURFACE_DIV_R: f64 = 1.97;
 
-/// The three summands of eq. 7.5 for each pair of a group, seen from a:
-/// V_b [1 + R (W_ab / W(dx))^4] grad_a W_ab, V_b grad_a W_ab and
+/// The anti-clumping weight of eq. 7.5 for each pair of a group,
+/// 1 + R (W_ab / W(dx))^4 (the same for (a, b) and (b, a)).
+#[inline(always)]
+pub fn weight<P: Path>(w: F4<P>, inv_w_dx: f64) -> F4<P> {
+    let ratio = w * inv_w_dx;
+    let ratio2 = ratio * ratio;
+    1.0 + R * (ratio2 * ratio2)
+}
+
+/// The three summands of eq. 7.5 for each pair of a group, seen from a,
+/// with the pair's `weight`: V_b [weight] grad_a W_ab, V_b grad_a W_ab and
 /// -V_b r_ab . grad_a W_ab.
 #[inline(always)]
 pub fn summands<P: Path>(
     v_b: F4<P>,
-    w: F4<P>,
-    inv_w_dx: f64,
+    weight: F4<P>,
     r_ab: &V4<P>,
     grad: &V4<P>,
 ) -> (V4<P>, V4<P>, F4<P>) {
-    let ratio = w * inv_w_dx;
-    let ratio2 = ratio * ratio;
     let vg = grad * v_b;
-    (
-        grad * (v_b * (1.0 + R * (ratio2 * ratio2))),
-        vg,
-        -(r_ab.dot(&vg)),
-    )
+    (grad * (v_b * weight), vg, -(r_ab.dot(&vg)))
 }
 
 /// Particle shifting with its coefficient A.
@@ -84,14 +86,12 @@ impl PairTerm<Filtered> for Shifting {
         _q: &mut FilteredLanes<P>,
         s: &mut (V4<P>, (V4<P>, F4<P>)),
     ) {
-        let (shift, normal, div) =
-            summands(p.b.gather(f.volume), p.w, self.inv_w_dx, &p.r_ab, &p.grad);
-        s.0 += shift;
-        s.1 .0 += normal;
-        s.1 .1 += div;
+        let wt = weight(p.w, self.inv_w_dx);
+        add(s, summands(p.b.gather(f.volume), wt, &p.r_ab, &p.grad), 1.0);
     }
     /// b's summands are a's with V_a, r_ba = -r_ab and grad_b W_ba =
-    /// -grad_a W_ab (the self pair adds zero).
+    /// -grad_a W_ab: the two gradient sums change sign, the divergence
+    /// does not (the self pair adds zero).
     #[inline(always)]
     fn mutual<P: Path>(
         &self,
@@ -100,18 +100,14 @@ impl PairTerm<Filtered> for Shifting {
         p: &Pair<P>,
         sh: &mut Shares<P, Filtered, ShiftSums>,
     ) {
-        let (shift, normal, div) =
-            summands(p.b.gather(f.volume), p.w, self.inv_w_dx, &p.r_ab, &p.grad);
-        sh.s.0 += shift;
-        sh.s.1 .0 += normal;
-        sh.s.1 .1 += div;
-        let minus = F4::splat(-1.0);
-        let (r_ba, grad_b) = (p.r_ab * minus, p.grad * minus);
-        let (shift, normal, div) =
-            summands(F4::splat(f.volume[a.a]), p.w, self.inv_w_dx, &r_ba, &grad_b);
-        sh.sb.0 += shift;
-        sh.sb.1 .0 += normal;
-        sh.sb.1 .1 += div;
+        let wt = weight(p.w, self.inv_w_dx);
+        add(
+            sh.s,
+            summands(p.b.gather(f.volume), wt, &p.r_ab, &p.grad),
+            1.0,
+        );
+        let v_a = F4::splat(f.volume[a.a]);
+        add(sh.sb, summands(v_a, wt, &p.r_ab, &p.grad), -1.0);
     }
     #[inline(always)]
     fn finish(&self, _f: &Fields, a: &Own, q: &mut Filtered, s: ShiftSums) {
@@ -127,4 +123,18 @@ impl PairTerm<Filtered> for Shifting {
         let du = du - n * (surface * du.dot(&n));
         q.correction += du * a.fluid;
     }
+}
+
+/// Adds a group's three summands to the partial sums, the two gradient
+/// sums with the sign `sign` (+1 for a, -1 for b; exact either way).
+#[inline(always)]
+fn add<P: Path>(
+    s: &mut (V4<P>, (V4<P>, F4<P>)),
+    (shift, normal, div): (V4<P>, V4<P>, F4<P>),
+    sign: f64,
+) {
+    let sign = F4::splat(sign);
+    s.0 += shift * sign;
+    s.1 .0 += normal * sign;
+    s.1 .1 += div;
 }
