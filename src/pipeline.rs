@@ -203,7 +203,7 @@ impl Pipeline {
         let scheme = self.scheme;
         let continuity = continuity_terms!(scheme, |terms| mutual::<f64, _>(&terms));
         let momentum = momentum_terms!(scheme, |terms| mutual::<Vector, _>(&terms));
-        let filter = self.scheme.filter.is_none()
+        let filter = !self.model.filter_pass()
             || filter_terms!(scheme, |terms| mutual::<Filtered, _>(&terms));
         self.each_pair_once && continuity && momentum && filter
     }
@@ -263,7 +263,7 @@ impl Pipeline {
     /// The filter pass, if the model has one (LANS or XSPH): ubar (eq. 15)
     /// and the drift correction from the velocities `ps.vel_half`.
     pub fn filter(&mut self, ps: &Particles, nb: &Neighbours) {
-        if self.scheme.filter.is_none() {
+        if !self.model.filter_pass() {
             return;
         }
         self.refresh_volume(ps);

@@ -29,15 +29,11 @@ macro_rules! continuity_terms {
 }
 
 /// Runs `$body` with `$t` bound to the terms of the filter pass (run only
-/// when `$s.filter` is set): the filter of eq. 15 where LANS reads ubar
-/// (XSPH and shifting alone do not), then XSPH, then shifting.
+/// where `Model::filter_pass`): the filter of eq. 15 (LANS), then XSPH,
+/// then shifting.
 macro_rules! filter_terms {
     ($s:expr, |$t:ident| $body:expr) => {
-        $crate::with_terms!(
-            (),
-            [$s.filter.filter(|f| f.lans.is_some()), $s.xsph, $s.shifting],
-            |$t| $body
-        )
+        $crate::with_terms!((), [$s.filter, $s.xsph, $s.shifting], |$t| $body)
     };
 }
 
@@ -77,8 +73,8 @@ macro_rules! joint_terms {
 pub struct Scheme {
     /// Continuity pass (eq. 6 is always there).
     pub diffusion: Option<DensityDiffusion>,
-    /// Filter pass (LANS, XSPH or shifting): eq. 15 (summed with LANS
-    /// only), then XSPH, then shifting.
+    /// Filter pass (LANS, XSPH or shifting): eq. 15 (LANS's), then XSPH,
+    /// then shifting.
     pub filter: Option<Filter>,
     pub xsph: Option<Xsph>,
     pub shifting: Option<Shifting>,
@@ -99,7 +95,7 @@ impl Scheme {
             diffusion: model
                 .density_diffusion
                 .map(|d| DensityDiffusion::new(d, h, rho0, c, g)),
-            filter: model.filter_pass().then(|| Filter::new(model.lans)),
+            filter: model.lans.is_some().then(|| Filter::new(model.lans)),
             xsph: model.xsph.map(|epsilon| Xsph { epsilon }),
             shifting: model.shifting.map(|a| Shifting {
                 a_h: a * h,
@@ -120,11 +116,9 @@ impl Scheme {
         let mut t = Vec::new();
         continuity_terms!(self, |terms| terms.names(&mut t));
         t.push("eos");
-        if self.filter.is_some() {
-            filter_terms!(self, |terms| {
-                PairTerm::<super::lans::Filtered>::names(&terms, &mut t)
-            });
-        }
+        filter_terms!(self, |terms| {
+            PairTerm::<super::lans::Filtered>::names(&terms, &mut t)
+        });
         momentum_terms!(self, |terms| terms.names(&mut t));
         t
     }
