@@ -36,8 +36,10 @@
 //! dx = 10 mm.) The exponential is taken one group of `LANES` at a time
 //! (two groups interleaved, which paid with scalar pair terms, measured
 //! 3-4 % slower once the terms were vectorised: their constants no longer
-//! fit in the registers). Results do not depend on the thread count on
-//! either path.
+//! fit in the registers), in a loop of its own ahead of the pair terms
+//! (`Neighbours::for_each_lanes`), where the CPU overlaps one group's
+//! chain of dependent operations with the next's. Results do not depend
+//! on the thread count on either path.
 
 use crate::dim::Vector;
 use std::sync::atomic::{AtomicU8, Ordering};
