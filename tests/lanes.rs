@@ -20,6 +20,14 @@ fn have_avx2() -> bool {
     yes
 }
 
+/// Asserts that two kernel factors of the lanes at `r2` have the same
+/// bits, lane by lane.
+fn same_bits(a: &[f64; LANES], b: &[f64; LANES], r2: &[f64; LANES], what: &str) {
+    for j in 0..LANES {
+        assert_eq!(a[j].to_bits(), b[j].to_bits(), "{what} at r2 = {}", r2[j]);
+    }
+}
+
 /// `w_grad_lanes` (the filter pass's kernel where particle shifting reads
 /// the gradient) of kernel `k` on path `P`: the very bits of `w_lanes` and
 /// `grad_factor_lanes`, over the support and beyond.
@@ -35,20 +43,8 @@ fn combined_gives_the_separate_bits<K: Kernel, P: Path>(k: &K, name: &str) {
             k.w_lanes::<P, LANES>(&r2),
             k.grad_factor_lanes::<P, LANES>(&r2),
         );
-        for j in 0..LANES {
-            assert_eq!(
-                w[j].to_bits(),
-                w1[j].to_bits(),
-                "{name} w at r2 = {}",
-                r2[j]
-            );
-            assert_eq!(
-                g[j].to_bits(),
-                g1[j].to_bits(),
-                "{name} grad at r2 = {}",
-                r2[j]
-            );
-        }
+        same_bits(&w, &w1, &r2, &format!("{name} w"));
+        same_bits(&g, &g1, &r2, &format!("{name} grad"));
     }
 }
 
@@ -93,19 +89,9 @@ fn the_vector_gaussian_gives_the_scalar_bits() {
             ));
         }
         for (name, g, w) in paths {
+            same_bits(&g, &scalar, &r2, &format!("{name} grad"));
+            same_bits(&w, &w_scalar, &r2, &format!("{name} w"));
             for j in 0..LANES {
-                assert_eq!(
-                    g[j].to_bits(),
-                    scalar[j].to_bits(),
-                    "{name} grad at r2 = {}",
-                    r2[j]
-                );
-                assert_eq!(
-                    w[j].to_bits(),
-                    w_scalar[j].to_bits(),
-                    "{name} w at r2 = {}",
-                    r2[j]
-                );
                 if r2[j] >= 9.0 * h * h {
                     assert_eq!(g[j], 0.0);
                 }
