@@ -44,7 +44,7 @@ use crate::dim::Vector;
 use crate::kernel::{CubicSpline, Gaussian, Kernel, KernelKind, QuinticSpline, WendlandC2};
 use crate::lanes::{Isa, Path, Scattered, Summed, F4, LANES, V4};
 use crate::model::Model;
-use crate::neighbours::{Group, Indices, Neighbours};
+use crate::neighbours::{Factors, Group, Indices, Neighbours};
 use crate::particles::{Kind, Particles};
 use crate::physics::eos::Eos;
 use crate::physics::lans::Filtered;
@@ -481,15 +481,9 @@ fn continuity<P: Path, K: Kernel, T: PairTerm<f64>>(
             #[inline(always)]
             |a| own(&f, 0.0, a),
             #[inline(always)]
-            |r2| k.grad_factor_lanes::<P, LANES>(r2),
+            |r2| Factors::gradient(k.grad_factor_lanes::<P, LANES>(r2)),
             #[inline(always)]
-            |own, g| {
-                (
-                    V4::splat(own.u) - g.b.gather(f.vel),
-                    g.r_ab * g.g,
-                    F4::splat(0.0),
-                )
-            },
+            |own, g| (V4::splat(own.u) - g.b.gather(f.vel), g.r_ab * g.g),
         );
         drho.par_iter_mut()
             .zip(sums.par_iter())
@@ -529,24 +523,18 @@ fn density_rate_of<P: Path, K: Kernel, T: PairTerm<f64>>(
         nb,
         eta2,
         #[inline(always)]
-        |r2| k.grad_factor_lanes::<P, LANES>(r2),
+        |r2| Factors::gradient(k.grad_factor_lanes::<P, LANES>(r2)),
         #[inline(always)]
-        |g| {
-            (
-                V4::splat(own.u) - g.b.gather(f.vel),
-                g.r_ab * g.g,
-                F4::splat(0.0),
-            )
-        },
+        |g| (V4::splat(own.u) - g.b.gather(f.vel), g.r_ab * g.g),
     )
 }
 
 /// The sum over a's neighbours of `terms` (and what they add at the end,
 /// `PairTerm::finish`), `LANES` neighbours at a time
 /// (`Neighbours::for_each_lanes`), each lane with its own partial sum,
-/// the lanes added in order. `kernel` gives the kernel values of a window
-/// from r^2, and `pair(b, r_ab, kernel value)` the pass's (u_ab, grad_a
-/// W_ab, W_ab) of a group.
+/// the lanes added in order. `kernel` gives the kernel factors the terms
+/// read (`Factors`) from a group's r^2, and `pair(group)` the pass's
+/// (u_ab, grad_a W_ab) of the group.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn sum_pairs<P: Path, Q: Summed, T: PairTerm<Q>>(
@@ -555,8 +543,8 @@ fn sum_pairs<P: Path, Q: Summed, T: PairTerm<Q>>(
     own: &Own,
     nb: &Neighbours,
     eta2: f64,
-    kernel: impl Fn(&[f64; LANES]) -> [f64; LANES],
-    pair: impl Fn(&Group<P>) -> (V4<P>, V4<P>, F4<P>),
+    kernel: impl Fn(&[f64; LANES]) -> Factors,
+    pair: impl Fn(&Group<P>) -> (V4<P>, V4<P>),
 ) -> Q {
     let mut q = Q::Lanes::<P>::default();
     let mut s = <T::Sum as Summed>::Lanes::<P>::default();
@@ -567,7 +555,7 @@ fn sum_pairs<P: Path, Q: Summed, T: PairTerm<Q>>(
         T::READS_INV_R2.then_some(eta2),
         #[inline(always)]
         |g| {
-            let (u_ab, grad, w) = pair(g);
+            let (u_ab, grad) = pair(g);
             let p = Pair {
                 b: g.b,
                 r_ab: g.r_ab,
@@ -575,7 +563,7 @@ fn sum_pairs<P: Path, Q: Summed, T: PairTerm<Q>>(
                 u_ab,
                 grad,
                 g: g.g,
-                w,
+                w: g.w,
                 inv_r2_eta2: g.inv_r2_eta2,
             };
             terms.pair(f, own, &p, &mut q, &mut s);
@@ -671,13 +659,12 @@ fn momentum_sums_once<P: Path, K: Kernel, Q: Scattered, T: PairTerm<Q>>(
         #[inline(always)]
         |a| own(f, f.p_rho2[a], a),
         #[inline(always)]
-        |r2| k.grad_factor_lanes::<P, LANES>(r2),
+        |r2| Factors::gradient(k.grad_factor_lanes::<P, LANES>(r2)),
         #[inline(always)]
         |own, g| {
             (
                 V4::splat(f.vel_seen[own.a]) - g.b.gather(f.vel_seen),
                 momentum_grad(own.fluid == 1.0, &g.b, g.r_ab, g.g, f.kind),
-                F4::splat(0.0),
             )
         },
     );
@@ -726,7 +713,7 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
         nb.of(a),
         f.pos,
         #[inline(always)]
-        |r2| k.grad_factor_lanes::<P, LANES>(r2),
+        |r2| Factors::gradient(k.grad_factor_lanes::<P, LANES>(r2)),
         T::READS_INV_R2.then_some(eta2),
         #[inline(always)]
         |g| {
@@ -737,7 +724,7 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
                 u_ab: u_seen_a - g.b.gather(f.vel_seen),
                 grad: momentum_grad(fluid_a, &g.b, g.r_ab, g.g, f.kind),
                 g: g.g,
-                w: F4::splat(0.0),
+                w: g.w,
                 inv_r2_eta2: g.inv_r2_eta2,
             };
             terms.pair(f, &own, &p, &mut sum, &mut s);

@@ -80,12 +80,38 @@ pub struct Group<P: Path> {
     /// r_ab = x_a - x_b and r_ab^2.
     pub r_ab: V4<P>,
     pub r2: F4<P>,
-    /// The kernel value or gradient factor the caller asked for.
+    /// The kernel's gradient factor (grad_a W_ab = r_ab g) and value W_ab,
+    /// as the pass asked for them (`Factors`; zero where it did not).
     pub g: F4<P>,
+    pub w: F4<P>,
     /// 1 / (r_ab^2 + eta^2) if asked for, else zero.
     pub inv_r2_eta2: F4<P>,
     /// How many of the lanes hold a neighbour (the rest pad the group).
     pub len: usize,
+}
+
+/// The kernel factors of a group's r^2 that a pass's terms read, as its
+/// kernel closure gives them to `Neighbours::for_each_lanes`: the gradient
+/// factor g (grad_a W_ab = r_ab g) and the value W_ab, each zero where
+/// none of the terms reads it (the compiler then leaves it out).
+#[derive(Clone, Copy, Debug)]
+pub struct Factors {
+    pub g: [f64; LANES],
+    pub w: [f64; LANES],
+}
+
+impl Factors {
+    /// The gradient factor alone (the continuity and momentum passes).
+    #[inline(always)]
+    pub fn gradient(g: [f64; LANES]) -> Self {
+        Factors { g, w: [0.0; LANES] }
+    }
+
+    /// The value alone (the filter pass's LANS and XSPH terms).
+    #[inline(always)]
+    pub fn value(w: [f64; LANES]) -> Self {
+        Factors { g: [0.0; LANES], w }
+    }
 }
 
 /// One group of `for_each_lanes`: the first `len` of the neighbours `c`
@@ -98,7 +124,7 @@ fn group<P: Path>(
     n: usize,
     c: &[u32; LANES],
     len: usize,
-    g: &impl Fn(&[f64; LANES]) -> [f64; LANES],
+    kernel: &impl Fn(&[f64; LANES]) -> Factors,
     eta2: Option<f64>,
 ) -> Group<P> {
     // The four positions as lanes of x and y (`Path::to_lanes`), then
@@ -118,9 +144,10 @@ fn group<P: Path>(
         bound: n,
         path: std::marker::PhantomData,
     };
-    let mut gv = F4::new(g(&r2.0));
-    for v in &mut gv.0[len..] {
-        *v = 0.0;
+    // The padding lanes' factors are zero, which zeroes their terms.
+    let Factors { mut g, mut w } = kernel(&r2.0);
+    for j in len..LANES {
+        (g[j], w[j]) = (0.0, 0.0);
     }
     let inv_r2_eta2 = match eta2 {
         Some(eta2) => 1.0 / (r2 + eta2),
@@ -130,7 +157,8 @@ fn group<P: Path>(
         b,
         r_ab,
         r2,
-        g: gv,
+        g: F4::new(g),
+        w: F4::new(w),
         inv_r2_eta2,
         len,
     }
@@ -377,18 +405,19 @@ impl Neighbours {
 
     /// As `for_each`, over `row` (a's whole row, `of(a)`, or its
     /// neighbours b > a, `after(a)`), for a sum split in `LANES` partial
-    /// sums, in the form its block holds it: the neighbours are taken `LANES` at a time, in list order, as a
-    /// `Group` (the group's j-th neighbour in lane j) with `g` (a kernel
-    /// value or gradient factor of r^2, `Kernel::grad_factor_lanes`)
-    /// computed for the group at once, and `f(group)` called; the last
-    /// group, of fewer than `LANES`, fills lanes 0, 1,
-    /// ... in order and pads the rest with a itself (r = 0), with its
-    /// kernel value set to zero, which zeroes every term of those lanes
-    /// (each carries the kernel) and leaves the sums' bits as without
-    /// them. A caller that keeps one partial sum per lane and adds them
-    /// in lane order (`lanes::Summed`) gets a sum whose lanes are
-    /// independent, so that they are computed in one vector register; it
-    /// differs from `for_each`'s sequential sum by round-off only,
+    /// sums, in the form its block holds it: the neighbours are taken
+    /// `LANES` at a time, in list order, as a `Group` (the group's j-th
+    /// neighbour in lane j) with the kernel factors the pass reads
+    /// (`Factors`: the gradient factor, the value, or both) computed from
+    /// r^2 for the group at once by `g`, and `f(group)` called; the last
+    /// group, of fewer than `LANES`, fills lanes 0, 1, ... in order and
+    /// pads the rest with a itself (r = 0), with its kernel factors set
+    /// to zero, which zeroes every term of those lanes (each carries the
+    /// kernel) and leaves the sums' bits as without them. A caller that
+    /// keeps one partial sum per lane and adds them in lane order
+    /// (`lanes::Summed`) gets a sum whose lanes are independent, so that
+    /// they are computed in one vector register; it differs from
+    /// `for_each`'s sequential sum by round-off only,
     /// and does not depend on the thread count.
     ///
     /// With `eta2` given, the group also holds 1 / (r2 + eta2) (zero
@@ -400,7 +429,7 @@ impl Neighbours {
         &self,
         row: Row<'_>,
         pos: &[Vector],
-        g: impl Fn(&[f64; LANES]) -> [f64; LANES],
+        g: impl Fn(&[f64; LANES]) -> Factors,
         eta2: Option<f64>,
         mut f: impl FnMut(&Group<P>),
     ) {
@@ -415,7 +444,7 @@ impl Neighbours {
     /// the shim of a reference to a closure, which the compiler does not
     /// always inline).
     #[inline(always)]
-    fn lanes_of<P: Path, E: Entry, G: Fn(&[f64; LANES]) -> [f64; LANES], F: FnMut(&Group<P>)>(
+    fn lanes_of<P: Path, E: Entry, G: Fn(&[f64; LANES]) -> Factors, F: FnMut(&Group<P>)>(
         &self,
         a: usize,
         list: &[E],

@@ -97,12 +97,11 @@ pub struct Pair<P: Path> {
     pub u_ab: V4<P>,
     /// grad_a W_ab (the momentum pass zeroes it for a body-body pair).
     pub grad: V4<P>,
-    /// The group's kernel factor as the pass asked for it: the gradient
-    /// factor (grad_a W_ab = r_ab g before the momentum pass's mask), or
-    /// W_ab in the filter pass.
+    /// The kernel's gradient factor (grad_a W_ab = r_ab g before the
+    /// momentum pass's mask; in the filter pass only where a term reads
+    /// the gradient, `PairTerm::READS_GRADIENT`, zero otherwise).
     pub g: F4<P>,
-    /// W_ab (the filter pass; zero in the others). The filter pass also
-    /// fills `grad` where a term reads it (`PairTerm::READS_GRADIENT`).
+    /// W_ab (the filter pass; zero in the others).
     pub w: F4<P>,
     /// 1 / (r_ab^2 + eta^2), eta^2 = 0.01 h^2 (`eta2`), where one of the
     /// pass's terms reads it (`PairTerm::READS_INV_R2`; zero otherwise):

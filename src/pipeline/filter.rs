@@ -6,8 +6,8 @@ use super::pairs_once::sum_each_pair_once;
 use super::{own, sum_pairs, Pipeline, CHUNK};
 use crate::dim::Vector;
 use crate::kernel::Kernel;
-use crate::lanes::{Path, Scattered, F4, LANES, V4};
-use crate::neighbours::{Group, Neighbours};
+use crate::lanes::{Path, Scattered, LANES, V4};
+use crate::neighbours::{Factors, Group, Neighbours};
 use crate::particles::Particles;
 use crate::physics::lans::Filtered;
 use crate::physics::{Fields, PairTerm};
@@ -45,9 +45,9 @@ pub(super) fn filter<P: Path, K: Kernel, T: PairTerm<Filtered>>(
             #[inline(always)]
             |a| own(&f, 0.0, a),
             #[inline(always)]
-            |r2| value::<P, _, T>(k, r2),
+            |r2| factors::<P, _, T>(k, r2),
             #[inline(always)]
-            |_, g| with_gradient::<P, _, T>(k, g),
+            |_, g| gradient::<P, T>(g),
         );
         // The self pair (W_aa > 0), which the pairs once leave out: the
         // filter's summand at b = a (XSPH's is zero).
@@ -100,41 +100,33 @@ fn filtered_of<P: Path, K: Kernel, T: PairTerm<Filtered>>(
         nb,
         eta2,
         #[inline(always)]
-        |r2| value::<P, _, T>(k, r2),
+        |r2| factors::<P, _, T>(k, r2),
         #[inline(always)]
-        |g| with_gradient::<P, _, T>(k, g),
+        |g| gradient::<P, T>(g),
     )
 }
 
-/// The kernel factor the neighbour walk evaluates for the filter pass:
-/// W_ab, or nothing where a term also reads the gradient
-/// (`PairTerm::READS_GRADIENT`, particle shifting), whose value and
-/// gradient `with_gradient` then evaluates together.
+/// The kernel factors the neighbour walk evaluates for the filter pass:
+/// W_ab, and with it the gradient factor where a term reads the gradient
+/// (`PairTerm::READS_GRADIENT`, particle shifting), both from one
+/// evaluation of the kernel.
 #[inline(always)]
-fn value<P: Path, K: Kernel, T: PairTerm<Filtered>>(k: &K, r2: &[f64; LANES]) -> [f64; LANES] {
+fn factors<P: Path, K: Kernel, T: PairTerm<Filtered>>(k: &K, r2: &[f64; LANES]) -> Factors {
     if T::READS_GRADIENT {
-        [0.0; LANES]
+        let (w, g) = k.w_grad_lanes::<P, LANES>(r2);
+        Factors { g, w }
     } else {
-        k.w_lanes::<P, LANES>(r2)
+        Factors::value(k.w_lanes::<P, LANES>(r2))
     }
 }
 
-/// A group's (u_ab, grad_a W_ab, W_ab) for the filter pass's terms (u_ab
-/// is not read): W_ab as `value` gave it, with a zero gradient, or, where
-/// a term reads the gradient, both evaluated here (zero in the lanes that
-/// pad the group, as the walk zeroes `value`'s).
+/// A group's (u_ab, grad_a W_ab) for the filter pass's terms (u_ab is not
+/// read): grad_a W_ab where a term reads it, zero otherwise.
 #[inline(always)]
-fn with_gradient<P: Path, K: Kernel, T: PairTerm<Filtered>>(
-    k: &K,
-    g: &Group<P>,
-) -> (V4<P>, V4<P>, F4<P>) {
+fn gradient<P: Path, T: PairTerm<Filtered>>(g: &Group<P>) -> (V4<P>, V4<P>) {
     if T::READS_GRADIENT {
-        let (mut w, mut gf) = k.w_grad_lanes::<P, LANES>(&g.r2.0);
-        for j in g.len..LANES {
-            (w[j], gf[j]) = (0.0, 0.0);
-        }
-        (V4::default(), g.r_ab * F4::new(gf), F4::new(w))
+        (V4::default(), g.r_ab * g.g)
     } else {
-        (V4::default(), V4::default(), g.g)
+        (V4::default(), V4::default())
     }
 }

@@ -4,8 +4,8 @@
 //! independent of the thread count, and the command line's choice
 //! between them and the gather (`--pairs`).
 
-use crate::lanes::{Path, Scattered, Summed, F4, LANES, V4};
-use crate::neighbours::{Group, Neighbours};
+use crate::lanes::{Path, Scattered, Summed, LANES, V4};
+use crate::neighbours::{Factors, Group, Neighbours};
 use crate::physics::{Fields, Own, Pair, PairTerm, Shares};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -46,9 +46,9 @@ pub fn chosen_pair_sums() -> &'static str {
 /// for every particle a, the summands of its pairs (a, b) with b > a, for
 /// a and for b (`PairTerm::mutual`), added to `q` and `s` (set here to
 /// one zero per particle of the list, their storage reused) at a's and
-/// at b's slots; `own(a)` gives a's values, `kernel` the
-/// kernel factor of a group from r^2, and `pair(own, group)` the pass's
-/// (u_ab, grad_a W_ab, W_ab) of a group.
+/// at b's slots; `own(a)` gives a's values, `kernel` the kernel factors
+/// the terms read (`Factors`) from a group's r^2, and `pair(own, group)`
+/// the pass's (u_ab, grad_a W_ab) of the group.
 ///
 /// The particles are taken grid row by grid row. The cells are as wide as
 /// the list's radius, so a's neighbours b > a lie in a's row or the next
@@ -68,8 +68,8 @@ pub(super) fn sum_each_pair_once<P: Path, Q: Scattered, T: PairTerm<Q>>(
     q: &mut Vec<Q>,
     s: &mut Vec<T::Sum>,
     own: impl Fn(usize) -> Own + Sync,
-    kernel: impl Fn(&[f64; LANES]) -> [f64; LANES] + Sync,
-    pair: impl Fn(&Own, &Group<P>) -> (V4<P>, V4<P>, F4<P>) + Sync,
+    kernel: impl Fn(&[f64; LANES]) -> Factors + Sync,
+    pair: impl Fn(&Own, &Group<P>) -> (V4<P>, V4<P>) + Sync,
 ) where
     T::Sum: Scattered,
 {
@@ -148,8 +148,8 @@ fn pairs_once_of<P: Path, Q: Scattered, T: PairTerm<Q>>(
     base: usize,
     q: &mut [Q],
     s: &mut [T::Sum],
-    kernel: &impl Fn(&[f64; LANES]) -> [f64; LANES],
-    pair: &impl Fn(&Own, &Group<P>) -> (V4<P>, V4<P>, F4<P>),
+    kernel: &impl Fn(&[f64; LANES]) -> Factors,
+    pair: &impl Fn(&Own, &Group<P>) -> (V4<P>, V4<P>),
 ) where
     T::Sum: Scattered,
 {
@@ -173,7 +173,7 @@ fn pairs_once_of<P: Path, Q: Scattered, T: PairTerm<Q>>(
         T::READS_INV_R2.then_some(eta2),
         #[inline(always)]
         |g| {
-            let (u_ab, grad, w) = (*pair)(own, g);
+            let (u_ab, grad) = (*pair)(own, g);
             let p = Pair {
                 b: g.b,
                 r_ab: g.r_ab,
@@ -181,7 +181,7 @@ fn pairs_once_of<P: Path, Q: Scattered, T: PairTerm<Q>>(
                 u_ab,
                 grad,
                 g: g.g,
-                w,
+                w: g.w,
                 inv_r2_eta2: g.inv_r2_eta2,
             };
             let (mut qb, mut sb) = (
