@@ -145,11 +145,7 @@ impl Reference {
     /// (t, value), linearly interpolated at every reference time inside
     /// its span (non-finite samples left out), in file order.
     pub fn pointwise(&self, run: &[(f64, f64)]) -> Vec<PointError> {
-        let finite: Vec<(f64, f64)> = run
-            .iter()
-            .copied()
-            .filter(|(t, v)| t.is_finite() && v.is_finite())
-            .collect();
+        let finite = finite(run);
         let (Some(first), Some(last)) = (finite.first(), finite.last()) else {
             return Vec::new();
         };
@@ -163,6 +159,23 @@ impl Reference {
             })
             .collect()
     }
+
+    /// Whether `run` reaches every point of the reference up to `t_end`:
+    /// none lies after its last finite value and at or before `t_end`. A
+    /// run that stopped early has then met every point a whole run would
+    /// have, and its error is the error of the run as far as the
+    /// reference goes.
+    pub fn met_up_to(&self, run: &[(f64, f64)], t_end: f64) -> bool {
+        let last = finite(run).last().map_or(f64::NEG_INFINITY, |p| p.0);
+        !(self.points.iter()).any(|&(t, _)| t > last && t <= t_end)
+    }
+}
+
+/// The points of a run whose time and value are both finite.
+fn finite(run: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    (run.iter().copied())
+        .filter(|(t, v)| t.is_finite() && v.is_finite())
+        .collect()
 }
 
 impl Metrics {

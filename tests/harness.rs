@@ -1031,13 +1031,16 @@ compare(#{ quantity: "kinetic_energy", file: "long.csv", t_column: "t", value_co
         &std::fs::read_to_string(out.join(cell(&header, row, "run")).join("summary.json")).unwrap(),
     )
     .unwrap();
-    let own = summary["errors"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|e| e["reference"] == "short" && e["metric"] == "rms")
-        .unwrap();
+    let rms_entry = |reference: &str| {
+        (summary["errors"].as_array().unwrap().iter())
+            .find(|e| e["reference"] == reference && e["metric"] == "rms")
+            .unwrap()
+            .clone()
+    };
+    let (own, long) = (rms_entry("short"), rms_entry("long"));
     assert_eq!(own["points"], 5);
+    assert_eq!(own["complete"], true, "{own}");
+    assert_eq!(long["complete"], false, "{long}");
     let short: f64 = cell(&header, row, "err_short_rms").parse().unwrap();
     let want = own["value"].as_f64().unwrap();
     assert!((short - want).abs() <= 1e-6 * want, "{short} vs {want}");

@@ -31,8 +31,9 @@ pub struct Row {
     pub particle_steps_per_second: f64,
     /// (column `err_<reference>_<metric>`, value, unit); NaN for a run that
     /// went unstable (an error over part of the run does not compare),
-    /// unless it stopped after the reference's last point (complete over
-    /// it: `run::complete_references`). The plots and the convergence
+    /// unless it stopped after the reference's last point up to the
+    /// scene's end (complete over it: `ErrorEntry::complete`). The plots
+    /// and the convergence
     /// fits take healthy runs only.
     pub errors: Vec<(String, f64, String)>,
     pub reason: String,
@@ -92,12 +93,7 @@ impl Case for Planned {
             q.len() > 1
         };
         // A run that stopped keeps the errors over references it met in
-        // full (`complete_references`); the others do not compare.
-        let complete = if outcome.healthy {
-            Vec::new()
-        } else {
-            crate::run::complete_references(&self.scene, s.t_final)
-        };
+        // full (`ErrorEntry::complete`); the others do not compare.
         let errors = s
             .errors
             .iter()
@@ -107,8 +103,7 @@ impl Case for Planned {
                 } else {
                     format!("err_{}_{}", e.reference, e.metric)
                 };
-                let kept =
-                    outcome.healthy || (e.measured.is_none() && complete.contains(&e.reference));
+                let kept = outcome.healthy || e.complete == Some(true);
                 let value = if kept { e.value } else { f64::NAN };
                 (column, value, e.unit.clone())
             })

@@ -34,6 +34,12 @@ pub struct ErrorEntry {
     pub theory: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub damping_ratio: Option<f64>,
+    /// Of an rms or max_abs entry: whether the run's series reached every
+    /// point of the reference up to the scene's end (`t_end`), as a whole
+    /// run does; a run that stopped early keeps its error in a sweep only
+    /// then (absent for the checks against a theory).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub complete: Option<bool>,
 }
 
 impl ErrorEntry {
@@ -58,6 +64,7 @@ impl ErrorEntry {
             measured: Some(measured),
             theory: Some(theory),
             damping_ratio: None,
+            complete: None,
         }
     }
 }

@@ -14,8 +14,7 @@ use super::shifting::Shifting;
 use super::viscosity::Viscosity;
 use super::xsph::Xsph;
 use super::PairTerm;
-use crate::dim::Vector;
-use crate::model::Model;
+use crate::scene::Scene;
 
 /// Runs `$body` with `$t` bound to the terms of the continuity pass.
 macro_rules! continuity_terms {
@@ -86,11 +85,12 @@ pub struct Scheme {
 }
 
 impl Scheme {
-    /// The scheme of `model` for a fluid of reference density `rho0`,
-    /// sound speed `c`, viscosity `mu` and gravity `g`, at smoothing length `h`,
-    /// with the kernel's value `w_dx` at the initial spacing.
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(model: &Model, h: f64, w_dx: f64, rho0: f64, c: f64, mu: f64, g: Vector) -> Self {
+    /// The scheme of the scene's model, with its fluid's constants (rho_0,
+    /// c, mu, gravity) and its kernel at its resolution (h, and the
+    /// kernel's value at the initial spacing, which shifting reads).
+    pub fn new(scene: &Scene) -> Self {
+        let (model, fluid, res) = (&scene.model, &scene.fluid, scene.resolution());
+        let (h, rho0, c, g) = (res.h, fluid.rho0, fluid.c, fluid.gravity());
         Scheme {
             diffusion: model
                 .density_diffusion
@@ -99,9 +99,9 @@ impl Scheme {
             xsph: model.xsph.map(|epsilon| Xsph { epsilon }),
             shifting: model.shifting.map(|a| Shifting {
                 a_h: a * h,
-                inv_w_dx: 1.0 / w_dx,
+                inv_w_dx: 1.0 / scene.kernel.w(h, res.dx),
             }),
-            viscosity: Viscosity::new(mu),
+            viscosity: Viscosity::new(fluid.mu),
             artificial_viscosity: model
                 .artificial_viscosity
                 .map(|alpha| ArtificialViscosity::new(alpha, c, h)),

@@ -49,6 +49,9 @@ struct Compared<'a> {
     comparison: &'a Comparison,
     reference: Reference,
     points: Vec<PointError>,
+    /// Whether the run reached every reference point up to the scene's
+    /// end (`ErrorEntry::complete`).
+    complete: bool,
 }
 
 /// Every comparison of the scene whose quantity the run has, in scene
@@ -61,10 +64,12 @@ fn compared<'a>(scene: &'a Scene, run: Columns) -> Result<Vec<Compared<'a>>, Err
         };
         let reference = Reference::load(c).map_err(|e| Error::Output(e.to_string()))?;
         let points = reference.pointwise(&series);
+        let complete = reference.met_up_to(&series, scene.run.t_end);
         out.push(Compared {
             comparison: c,
             reference,
             points,
+            complete,
         });
     }
     Ok(out)
@@ -73,21 +78,6 @@ fn compared<'a>(scene: &'a Scene, run: Columns) -> Result<Vec<Compared<'a>>, Err
 /// The rms and largest error of a run against every reference dataset.
 pub fn comparison_errors(scene: &Scene, run: Columns) -> Result<Vec<ErrorEntry>, Error> {
     Ok(errors_of(&compared(scene, run)?))
-}
-
-/// The names of the reference datasets a run that ended at reported time
-/// `t_final` has met at every point it would have met running to the
-/// scene's end: those with no point after `t_final` and up to the end. (A
-/// run that stopped early is complete over them: its error there is the
-/// error of the run as far as the reference goes.) A file that cannot be
-/// read counts as not met.
-pub fn complete_references(scene: &Scene, t_final: f64) -> Vec<String> {
-    let t_end = scene.run.t_end;
-    (scene.comparisons.iter())
-        .filter_map(|c| Reference::load(c).ok())
-        .filter(|r| !r.points.iter().any(|&(t, _)| t > t_final && t <= t_end))
-        .map(|r| r.name)
-        .collect()
 }
 
 /// The rms and largest error of each comparison with points in the run's span.
@@ -108,6 +98,7 @@ fn errors_of(compared: &[Compared]) -> Vec<ErrorEntry> {
                 measured: None,
                 theory: None,
                 damping_ratio: None,
+                complete: Some(k.complete),
             });
         }
     }

@@ -8,7 +8,7 @@ mod restart;
 mod wave_height;
 mod writer;
 
-pub use compare::{comparison_errors, comparison_plots, complete_references, Columns};
+pub use compare::{comparison_errors, comparison_plots, Columns};
 pub use describe::describe;
 pub use restart::{fingerprint, previous, Previous};
 
