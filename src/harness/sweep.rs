@@ -33,8 +33,7 @@ pub struct Row {
     /// went unstable (an error over part of the run does not compare),
     /// unless it stopped after the reference's last point up to the
     /// scene's end (complete over it: `ErrorEntry::complete`). The plots
-    /// and the convergence
-    /// fits take healthy runs only.
+    /// and the convergence fits take healthy runs only.
     pub errors: Vec<(String, f64, String)>,
     pub reason: String,
 }

@@ -93,7 +93,8 @@ pub struct Group<P: Path> {
 /// The kernel factors of a group's r^2 that a pass's terms read, as its
 /// kernel closure gives them to `Neighbours::for_each_lanes`: the gradient
 /// factor g (grad_a W_ab = r_ab g) and the value W_ab, each zero where
-/// none of the terms reads it (the compiler then leaves it out).
+/// none of the terms reads it (a constant, whose store into the batch
+/// cost the continuity and momentum passes nothing measurable).
 #[derive(Clone, Copy, Debug)]
 pub struct Factors {
     pub g: [f64; LANES],
