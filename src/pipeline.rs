@@ -548,16 +548,7 @@ fn sum_pairs<P: Path, Q: Summed, T: PairTerm<Q>>(
         #[inline(always)]
         |g| {
             let (u_ab, grad) = pair(g);
-            let p = Pair {
-                b: g.b,
-                r_ab: g.r_ab,
-                r2: g.r2,
-                u_ab,
-                grad,
-                g: g.g,
-                w: g.w,
-                inv_r2_eta2: g.inv_r2_eta2,
-            };
+            let p = Pair::of(g, u_ab, grad);
             terms.pair(f, own, &p, &mut q, &mut s);
         },
     );
@@ -709,16 +700,8 @@ fn acceleration_of<P: Path, K: Kernel, T: PairTerm<Vector>>(
         T::READS_INV_R2.then_some(eta2),
         #[inline(always)]
         |g| {
-            let p = Pair {
-                b: g.b,
-                r_ab: g.r_ab,
-                r2: g.r2,
-                u_ab: u_seen_a - g.b.gather(f.vel_seen),
-                grad: momentum_grad(fluid_a, &g.b, g.r_ab, g.g, f.kind),
-                g: g.g,
-                w: g.w,
-                inv_r2_eta2: g.inv_r2_eta2,
-            };
+            let u_ab = u_seen_a - g.b.gather(f.vel_seen);
+            let p = Pair::of(g, u_ab, momentum_grad(fluid_a, &g.b, g.r_ab, g.g, f.kind));
             terms.pair(f, &own, &p, &mut sum, &mut s);
         },
     );

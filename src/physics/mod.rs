@@ -25,7 +25,7 @@
 
 use crate::dim::Vector;
 use crate::lanes::{Path, Summed, F4, V4};
-use crate::neighbours::Indices;
+use crate::neighbours::{Group, Indices};
 use crate::particles::Kind;
 
 pub mod artificial_viscosity;
@@ -108,6 +108,24 @@ pub struct Pair<P: Path> {
     /// computed for a group of neighbours at once, so that no term
     /// divides per pair.
     pub inv_r2_eta2: F4<P>,
+}
+
+impl<P: Path> Pair<P> {
+    /// The pairs of a neighbour group (its geometry and kernel factors)
+    /// with the pass's u_ab and grad_a W_ab.
+    #[inline(always)]
+    pub fn of(g: &Group<P>, u_ab: V4<P>, grad: V4<P>) -> Self {
+        Pair {
+            b: g.b,
+            r_ab: g.r_ab,
+            r2: g.r2,
+            u_ab,
+            grad,
+            g: g.g,
+            w: g.w,
+            inv_r2_eta2: g.inv_r2_eta2,
+        }
+    }
 }
 
 /// The partial sums of a pass that takes each pair once, for a group of

@@ -174,16 +174,7 @@ fn pairs_once_of<P: Path, Q: Scattered, T: PairTerm<Q>>(
         #[inline(always)]
         |g| {
             let (u_ab, grad) = (*pair)(own, g);
-            let p = Pair {
-                b: g.b,
-                r_ab: g.r_ab,
-                r2: g.r2,
-                u_ab,
-                grad,
-                g: g.g,
-                w: g.w,
-                inv_r2_eta2: g.inv_r2_eta2,
-            };
+            let p = Pair::of(g, u_ab, grad);
             let (mut qb, mut sb) = (
                 Q::Lanes::<P>::default(),
                 <T::Sum as Summed>::Lanes::<P>::default(),
