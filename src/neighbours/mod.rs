@@ -410,7 +410,7 @@ impl Neighbours {
     /// `LANES` at a time, in list order, as a `Group` (the group's j-th
     /// neighbour in lane j) with the kernel factors the pass reads
     /// (`Factors`: the gradient factor, the value, or both) computed from
-    /// r^2 for the group at once by `g`, and `f(group)` called; the last
+    /// r^2 for the group at once by `kernel`, and `f(group)` called; the last
     /// group, of fewer than `LANES`, fills lanes 0, 1, ... in order and
     /// pads the rest with a itself (r = 0), with its kernel factors set
     /// to zero, which zeroes every term of those lanes (each carries the
@@ -430,27 +430,27 @@ impl Neighbours {
         &self,
         row: Row<'_>,
         pos: &[Vector],
-        g: impl Fn(&[f64; LANES]) -> Factors,
+        kernel: impl Fn(&[f64; LANES]) -> Factors,
         eta2: Option<f64>,
         mut f: impl FnMut(&Group<P>),
     ) {
         match row.entries {
-            RowEntries::Near(e) => self.lanes_of(row.a, e, pos, &g, eta2, &mut f),
-            RowEntries::Far(e) => self.lanes_of(row.a, e, pos, &g, eta2, &mut f),
+            RowEntries::Near(e) => self.lanes_of(row.a, e, pos, &kernel, eta2, &mut f),
+            RowEntries::Far(e) => self.lanes_of(row.a, e, pos, &kernel, eta2, &mut f),
         }
     }
 
-    /// `for_each_lanes` over the entries `list` of a. `g` and `f` are
+    /// `for_each_lanes` over the entries `list` of a. `kernel` and `f` are
     /// taken by reference, so that they are called directly (not through
     /// the shim of a reference to a closure, which the compiler does not
     /// always inline).
     #[inline(always)]
-    fn lanes_of<P: Path, E: Entry, G: Fn(&[f64; LANES]) -> Factors, F: FnMut(&Group<P>)>(
+    fn lanes_of<P: Path, E: Entry, K: Fn(&[f64; LANES]) -> Factors, F: FnMut(&Group<P>)>(
         &self,
         a: usize,
         list: &[E],
         pos: &[Vector],
-        g: &G,
+        kernel: &K,
         eta2: Option<f64>,
         f: &mut F,
     ) {
@@ -465,7 +465,7 @@ impl Neighbours {
         for batch in full.chunks(BATCH) {
             for (slot, c) in ready.iter_mut().zip(batch) {
                 let c = c.map(|e| e.b(a) as u32);
-                slot.write(group(xa, pos, self.n, &c, LANES, g, eta2));
+                slot.write(group(xa, pos, self.n, &c, LANES, kernel, eta2));
             }
             for slot in &ready[..batch.len()] {
                 // SAFETY: the loop above wrote the first batch.len() slots.
@@ -477,7 +477,7 @@ impl Neighbours {
             for (c, e) in c.iter_mut().zip(rest) {
                 *c = e.b(a) as u32;
             }
-            f(&group(xa, pos, self.n, &c, rest.len(), g, eta2));
+            f(&group(xa, pos, self.n, &c, rest.len(), kernel, eta2));
         }
     }
 }
