@@ -56,6 +56,7 @@ use rayon::prelude::*;
 mod filter;
 mod joint;
 mod pairs_once;
+mod windows;
 pub use pairs_once::{choose_pair_sums, chosen_pair_sums, PAIR_SUMS};
 use pairs_once::{sum_each_pair_once, GATHER};
 

@@ -4,10 +4,10 @@
 //! independent of the thread count, and the command line's choice
 //! between them and the gather (`--pairs`).
 
+use super::windows::{each_row_window, Shared};
 use crate::lanes::{Path, Scattered, Summed, LANES, V4};
 use crate::neighbours::{Factors, Group, Neighbours};
 use crate::physics::{Fields, Own, Pair, PairTerm, Shares};
-use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// How new pipelines sum the continuity, momentum and filter passes' pairs (the
@@ -52,10 +52,12 @@ pub fn chosen_pair_sums() -> &'static str {
 ///
 /// The particles are taken grid row by grid row. The cells are as wide as
 /// the list's radius, so a's neighbours b > a lie in a's row or the next
-/// one: the rows of one parity, each with the row above it, are disjoint
-/// windows of the arrays, summed in parallel, the even rows first, then
-/// the odd ones. Each slot receives its shares in an order the list fixes
-/// (the rows in turn, each in index order), whatever the thread count.
+/// one: each row with the row above it is a window of the arrays, and
+/// windows that share no row are summed in parallel, each odd window
+/// after its two even neighbours (`windows::each_row_window`). Each slot
+/// receives its shares in an order the list fixes (its even window's,
+/// then its odd window's, each in index order), whatever the thread
+/// count.
 /// Against the gather over each particle's full list the sums differ by
 /// round-off only; each pair's kernel and gradient are computed once
 /// instead of twice.
@@ -79,58 +81,33 @@ pub(super) fn sum_each_pair_once<P: Path, Q: Scattered, T: PairTerm<Q>>(
     q.resize(n, Q::default());
     s.clear();
     s.resize(n, T::Sum::default());
-    for parity in 0..2 {
-        let windows = row_windows(q, &rows, parity)
-            .into_iter()
-            .zip(row_windows(s, &rows, parity).into_iter().map(|w| w.2));
-        let windows: Vec<_> = windows.collect();
-        windows.into_par_iter().for_each(|((base, end, q), s)| {
-            P::run(
-                #[inline(always)]
-                || {
-                    for a in base..end {
-                        pairs_once_of::<P, _, _>(
-                            terms,
-                            f,
-                            nb,
-                            eta2,
-                            &own(a),
-                            base,
-                            q,
-                            s,
-                            &kernel,
-                            &pair,
-                        );
-                    }
-                },
-            )
-        });
-    }
-}
-
-/// The windows of `v` for the rows r = parity, parity + 2, ... of a grid
-/// whose rows start at `rows` (`Grid::row_starts`): (the first particle
-/// of row r, the end of row r, `v` over rows r and r + 1). They are
-/// disjoint.
-fn row_windows<'v, T>(
-    v: &'v mut [T],
-    rows: &[usize],
-    parity: usize,
-) -> Vec<(usize, usize, &'v mut [T])> {
     let nrows = rows.len() - 1;
-    let mut out = Vec::with_capacity(nrows / 2 + 1);
-    // `rest` is v from particle `offset` on.
-    let (mut rest, mut offset) = (v, 0);
-    let mut r = parity;
-    while r < nrows {
-        let (start, end) = (rows[r], rows[(r + 2).min(nrows)]);
-        let (_, tail) = rest.split_at_mut(start - offset);
-        let (window, tail) = tail.split_at_mut(end - start);
-        out.push((start, rows[r + 1], window));
-        (rest, offset) = (tail, end);
-        r += 2;
-    }
-    out
+    let (qs, ss) = (Shared::new(q), Shared::new(s));
+    each_row_window(nrows, |r| {
+        let (base, end) = (rows[r], rows[(r + 2).min(nrows)]);
+        // SAFETY: windows that share a row never run at once
+        // (`each_row_window`), and q and s outlive the call.
+        let (q, s) = unsafe { (qs.part(base, end), ss.part(base, end)) };
+        P::run(
+            #[inline(always)]
+            || {
+                for a in base..rows[r + 1] {
+                    pairs_once_of::<P, _, _>(
+                        terms,
+                        f,
+                        nb,
+                        eta2,
+                        &own(a),
+                        base,
+                        q,
+                        s,
+                        &kernel,
+                        &pair,
+                    );
+                }
+            },
+        )
+    });
 }
 
 /// One particle of `sum_each_pair_once`: its pairs (a, b), b > a, in
