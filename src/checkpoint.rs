@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 
 const MAGIC: &[u8; 16] = b"splashdown ckpt\n";
 /// Bumped whenever the payload's layout changes.
-pub const FORMAT: u64 = 8;
+pub const FORMAT: u64 = 9;
 /// How many checkpoints a run keeps (the newest ones).
 pub const KEEP: usize = 2;
 

@@ -171,6 +171,9 @@ crate::per_particle! {
         pub vel: crate::dim::Vector,
         /// rho^{n-1} (kg/m^3).
         pub rho: f64,
+        /// Delta-SPH's d rho/dt of state n-1, which a step applies a step
+        /// late (eq. 1.8; empty without density diffusion).
+        pub diffusion: f64,
     }
 }
 
@@ -181,18 +184,24 @@ crate::per_particle! {
 ///   u^{n+1}   = u^{n-1} + (dt_prev + dt) a^n                     (fluid)
 ///   rho^{n+1} = rho^{n-1} + (dt_prev + dt) (d rho/dt)^n          (every particle)
 /// or, in an Euler step (`euler`), u^{n+1} = u^n + dt a^n and
-/// rho^{n+1} = rho^n + dt (d rho/dt)^n. `prev` takes u^n and rho^n; the
+/// rho^{n+1} = rho^n + dt (d rho/dt)^n. With density diffusion, whose
+/// rate D^n the sweep kept apart (`diffusion`), the density takes D a
+/// step late (eq. 1.8): rho^{n+1} = rho^{n-1} + (dt_prev + dt)
+/// ((d rho/dt)^n + D^{n-1}), and rho^n + dt ((d rho/dt)^n + D^n) in an
+/// Euler step. `prev` takes u^n, rho^n (and D^n); the
 /// particles' `vel_half`, the velocity the next sweep sees, is u^{n+1}.
 /// du is the model's drift correction, if it has one (`correction`);
 /// impermeable tank faces limit the drift velocity u^n + du + dt/2 a^n
 /// (eq. 8.10). Returns the largest drift speed and how many particles
 /// the faces held.
+#[allow(clippy::too_many_arguments)]
 pub fn verlet(
     ps: &mut Particles,
     prev: &mut Previous,
     dt: f64,
     dt_prev: f64,
     euler: bool,
+    diffusion: Option<&[f64]>,
     correction: Option<&[crate::dim::Vector]>,
     walls: Option<&crate::boundary::kinematic::Impermeable>,
 ) -> (f64, u64) {
@@ -201,16 +210,34 @@ pub fn verlet(
     prev.rho.resize(n, 0.0);
     // The span the rates of state n are applied over.
     let (span, half) = (if euler { dt } else { dt_prev + dt }, 0.5 * dt);
-    ps.rho
+    let densities = ps
+        .rho
         .par_iter_mut()
         .zip(prev.rho.par_iter_mut())
         .zip(ps.drho.par_iter())
-        .with_min_len(CHUNK)
-        .for_each(|((rho, rho_prev), dr)| {
+        .with_min_len(CHUNK);
+    match diffusion {
+        None => densities.for_each(|((rho, rho_prev), dr)| {
             let base = if euler { *rho } else { *rho_prev };
             *rho_prev = *rho;
             *rho = base + span * dr;
-        });
+        }),
+        Some(d) => {
+            prev.diffusion.resize(n, 0.0);
+            densities
+                .zip(d.par_iter().zip(prev.diffusion.par_iter_mut()))
+                .for_each(|(((rho, rho_prev), dr), (d_now, d_prev))| {
+                    let (base, lagged) = if euler {
+                        (*rho, *d_now)
+                    } else {
+                        (*rho_prev, *d_prev)
+                    };
+                    *rho_prev = *rho;
+                    *d_prev = *d_now;
+                    *rho = base + span * (dr + lagged);
+                })
+        }
+    }
     let zero = crate::dim::Vector::zeros();
     let (v2, held) = ps
         .pos

@@ -96,6 +96,11 @@ crate::per_particle! {
         /// filter pass (empty when it does not run; zero, and unused, when the
         /// model has no drift correction).
         pub drift_correction: Vector,
+        /// Delta-SPH's d rho/dt of the current state, kept apart from the
+        /// continuity equation's by the one-sweep step's joint sweep,
+        /// which applies it a step late (docs/method.md eq. 1.8; empty
+        /// otherwise).
+        pub diffusion_rate: f64,
     }
 }
 
@@ -302,27 +307,46 @@ impl Pipeline {
     /// d rho/dt of every particle and du/dt of every fluid and body
     /// particle, both at the current state, with the velocities
     /// `ps.vel_half`. The filter pass, if any, must have run on it. With
-    /// the gather (`--pairs gather`) or density diffusion (which the
-    /// Verlet step refuses), the two passes' own sums run in turn on the
-    /// same state instead: the same bits (`tests/verlet.rs`), without a
-    /// third set of compiled loops for them.
+    /// density diffusion, its rate is kept apart from d rho/dt (in
+    /// `lagged_diffusion`), for the step to apply a step late (eq. 1.8).
+    /// With the gather (`--pairs gather`), the two passes' own sums run in
+    /// turn on the same state instead: the same bits (`tests/verlet.rs`),
+    /// without a third set of compiled loops for them; the diffusive rate
+    /// is then the difference of the continuity pass with and without it
+    /// (its own sum, to round-off).
     pub fn joint(&mut self, ps: &mut Particles, nb: &Neighbours) {
         self.eos_pass(ps);
         if self.boundary.has_pass() {
             self.boundary_pass(ps, nb);
         }
-        if !self.each_pair_once || self.scheme.diffusion.is_some() {
+        if !self.each_pair_once {
             self.continuity_sums(ps, nb);
+            if let Some(d) = self.scheme.diffusion.take() {
+                let with = ps.drho.clone();
+                self.continuity_sums(ps, nb);
+                self.scheme.diffusion = Some(d);
+                self.state.diffusion_rate = with.iter().zip(&ps.drho).map(|(w, c)| w - c).collect();
+            }
             self.momentum_sums(ps, nb);
             return;
         }
         let scheme = self.scheme;
+        let mut lagged = std::mem::take(&mut self.state.diffusion_rate);
         joint_terms!(scheme, |terms| {
             if reads_volume(&terms) {
                 self.refresh_volume(ps);
             }
-            crate::with_path!(self.isa, P => with_kernel!(self, k => joint::joint::<P, _, _>(&k, terms, self, ps, nb)))
-        })
+            crate::with_path!(self.isa, P => with_kernel!(self, k => joint::joint::<P, _, _, _>(&k, terms, self, ps, nb, &mut lagged)))
+        });
+        self.state.diffusion_rate = lagged;
+    }
+
+    /// Delta-SPH's d rho/dt of the current state where the joint sweep
+    /// kept it apart (the one-sweep step with density diffusion), else
+    /// None.
+    pub fn lagged_diffusion(&self) -> Option<&[f64]> {
+        let d = &self.state.diffusion_rate;
+        (!d.is_empty()).then_some(&d[..])
     }
 
     /// Writes the per-particle arrays the terms carry from one step to

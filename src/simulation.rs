@@ -567,6 +567,7 @@ impl Simulation {
             dt,
             self.dt,
             euler,
+            self.pipeline.lagged_diffusion(),
             self.pipeline.drift_correction(),
             self.impermeable.as_ref(),
         );

@@ -2,8 +2,8 @@
 //! 1.7): its joint sweep gives the continuity and momentum passes' very
 //! bits; still water stays still under it; the seed case follows the
 //! leapfrog's; its runs are the same on one thread and on two and after a
-//! restart; and a scheme it cannot run is refused at the line that asks
-//! for it.
+//! restart, with and without density diffusion (applied a step late, eq.
+//! 1.8); and what it cannot run is refused at the line that asks for it.
 
 mod common;
 
@@ -14,13 +14,18 @@ use std::path::Path;
 
 /// The density rates and accelerations of the state of `sim`: from the
 /// leapfrog's passes (filter, momentum, continuity) if `joint` is false,
-/// else from the filter pass and the joint sweep.
+/// else from the filter pass and the joint sweep, with the diffusive rate
+/// it keeps apart (if any) added back as the continuity pass adds it.
 fn rates(sim: &mut Simulation, joint: bool, each_pair_once: bool) -> (Vec<f64>, Vec<Vector>) {
     sim.set_each_pair_once(each_pair_once);
     let (ps, nb) = (&mut sim.particles, &sim.neighbours);
     sim.pipeline.filter(ps, nb);
     if joint {
         sim.pipeline.joint(ps, nb);
+        if let Some(d) = sim.pipeline.lagged_diffusion() {
+            let drho = ps.drho.iter().zip(d).map(|(c, d)| c + d).collect();
+            return (drho, ps.acc.clone());
+        }
     } else {
         // The momentum pass first: its boundary pass sets the walls'
         // densities the continuity pass reads, as the joint sweep's does.
@@ -32,13 +37,34 @@ fn rates(sim: &mut Simulation, joint: bool, each_pair_once: bool) -> (Vec<f64>, 
 
 /// The joint sweep sums each equation's terms in the order and with the
 /// arithmetic of its own pass: the same bits as the two passes, with
-/// walls and a body under each boundary model that runs without density
-/// diffusion, LANS in both forms with the filtered drift, artificial
-/// viscosity, each pair once and the gather.
+/// walls and a body under each boundary model, LANS in both forms with
+/// the filtered drift, artificial viscosity, each pair once and the
+/// gather. With density diffusion, eq. 6's rate and the diffusive one it
+/// keeps apart add up to the continuity pass's very bits; under the
+/// gather, whose diffusive rate is a difference of two continuity passes,
+/// to round-off (1e-12 of the largest rate).
 #[test]
 fn the_joint_sweep_gives_the_two_passes_bits() {
     type Case<'a> = (&'a str, &'a [(&'a str, &'a str)], usize);
-    let cases: [Case; 5] = [
+    let cases: [Case; 7] = [
+        (
+            "water_entry_half_buoyant.rhai",
+            &[
+                ("dx", "0.02"),
+                ("boundary", "adami"),
+                ("density_diffusion", "fourtakas"),
+            ],
+            300,
+        ),
+        (
+            "water_entry_half_buoyant.rhai",
+            &[
+                ("dx", "0.02"),
+                ("boundary", "mdbc"),
+                ("density_diffusion", "fourtakas"),
+            ],
+            300,
+        ),
         ("water_entry_half_buoyant.rhai", &[("dx", "0.02")], 300),
         (
             "water_entry_half_buoyant.rhai",
@@ -69,12 +95,23 @@ fn the_joint_sweep_gives_the_two_passes_bits() {
             let (drho, acc) = rates(&mut sim, false, once);
             let (drho_j, acc_j) = rates(&mut sim, true, once);
             assert!(drho.iter().any(|d| *d != 0.0), "{name} {set:?}: no flow");
+            let diffused = set.iter().any(|(k, _)| *k == "density_diffusion");
+            let largest = drho.iter().fold(0.0f64, |m, d| m.max(d.abs()));
             for i in 0..drho.len() {
-                assert_eq!(
-                    drho[i].to_bits(),
-                    drho_j[i].to_bits(),
-                    "{name} {set:?} once={once}: d rho/dt of particle {i}"
-                );
+                if diffused && !once {
+                    assert!(
+                        (drho[i] - drho_j[i]).abs() <= 1e-12 * largest,
+                        "{name} {set:?} gather: d rho/dt of particle {i}: {} against {}",
+                        drho[i],
+                        drho_j[i]
+                    );
+                } else {
+                    assert_eq!(
+                        drho[i].to_bits(),
+                        drho_j[i].to_bits(),
+                        "{name} {set:?} once={once}: d rho/dt of particle {i}"
+                    );
+                }
                 assert_eq!(acc[i], acc_j[i], "{name} {set:?} once={once}: du/dt of {i}");
             }
         }
@@ -82,12 +119,21 @@ fn the_joint_sweep_gives_the_two_passes_bits() {
 }
 
 /// Still water in a tank (0.4 m x 0.3 m deep, dx = 15 mm, c = 10 sqrt(2 g
-/// H)), 2 s under the Verlet step: it stays still (rms speed below 1
+/// H)), 2 s under the Verlet step, without and with Fourtakas density
+/// diffusion (applied a step late, eq. 1.8; applied at the step's own
+/// state it grew the odd-even mode until the seed case went unstable
+/// within 161 steps at dx = 1 cm): it stays still (rms speed below 1
 /// cm/s, as the stability case `hydrostatic_long` asks of the leapfrog),
 /// its energy within 1e-4 of the start, and the floor's pressure rho0 g H
 /// within 3 %.
 #[test]
 fn still_water_stays_still_under_the_verlet_step() {
+    for diffusion in ["", "density_diffusion(\"fourtakas\", 0.1);"] {
+        still_water_under_verlet(diffusion);
+    }
+}
+
+fn still_water_under_verlet(diffusion: &str) {
     let source = r#"
         let depth = 0.3; let width = 0.4; let g = 9.81;
         spacing(0.015);
@@ -100,7 +146,8 @@ fn still_water_stays_still_under_the_verlet_step() {
         integrator("verlet");
         run_until(2.0);
     "#;
-    let scene = scene::load_source(source, Path::new("still.rhai"), &Overrides::default())
+    let source = format!("{source}{diffusion}");
+    let scene = scene::load_source(&source, Path::new("still.rhai"), &Overrides::default())
         .unwrap_or_else(|e| panic!("{e}"));
     let mut sim = Simulation::new(&scene).unwrap();
     while sim.t < 2.0 {
@@ -117,9 +164,12 @@ fn still_water_stays_still_under_the_verlet_step() {
         )
     });
     let rms_speed = (2.0 * ke / m).sqrt();
-    assert!(rms_speed < 0.01, "rms speed {rms_speed} m/s after 2 s");
+    assert!(
+        rms_speed < 0.01,
+        "{diffusion}: rms speed {rms_speed} m/s after 2 s"
+    );
     let drift = sim.energy_drift();
-    assert!(drift.abs() < 1e-4, "energy drift {drift}");
+    assert!(drift.abs() < 1e-4, "{diffusion}: energy drift {drift}");
     // The pressure of the fluid particles of the lowest row, against
     // hydrostatics at their depth.
     let (mut p, mut p_exact, mut n) = (0.0, 0.0, 0);
@@ -134,7 +184,7 @@ fn still_water_stays_still_under_the_verlet_step() {
     let ratio = p / p_exact;
     assert!(
         (ratio - 1.0).abs() < 0.03,
-        "floor pressure {ratio} of rho0 g (H - y)"
+        "{diffusion}: floor pressure {ratio} of rho0 g (H - y)"
     );
 }
 
@@ -199,19 +249,31 @@ fn assert_same(x: &[(u32, Vector, Vector, f64)], y: &[(u32, Vector, Vector, f64)
 
 /// With Euler steps every 7 steps (so that both kinds of step, and list
 /// rebuilds, fall on either side of the checkpoint), the seed case with
-/// the LANS filter's drift: the same bits on one thread and on two, and a
-/// run restored from a checkpoint takes the very same steps.
+/// the LANS filter's drift, and with Adami's walls and density diffusion
+/// (whose rates of this state and the one before a restart must carry):
+/// the same bits on one thread and on two, and a run restored from a
+/// checkpoint takes the very same steps.
 #[test]
 fn verlet_runs_are_the_same_on_any_thread_count_and_after_a_restart() {
-    use splashdown::checkpoint::{Decoder, Encoder};
-    let set: &[(&str, &str)] = &[
+    let common = [
         ("dx", "0.02"),
         ("integrator", "verlet"),
         ("euler_every", "7"),
+    ];
+    let lans = [
         ("model", "lans"),
         ("lans_form", "difference"),
         ("advect", "ubar"),
     ];
+    let diffusion = [("boundary", "adami"), ("density_diffusion", "fourtakas")];
+    for extra in [&lans[..], &diffusion[..]] {
+        let set: Vec<(&str, &str)> = common.iter().chain(extra).copied().collect();
+        same_on_any_thread_count_and_after_a_restart(&set);
+    }
+}
+
+fn same_on_any_thread_count_and_after_a_restart(set: &[(&str, &str)]) {
+    use splashdown::checkpoint::{Decoder, Encoder};
     let scene = common::load("water_entry_half_buoyant.rhai", set);
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new()
@@ -245,9 +307,9 @@ fn verlet_runs_are_the_same_on_any_thread_count_and_after_a_restart() {
     assert_eq!(sim.t.to_bits(), back.t.to_bits());
 }
 
-/// The Verlet step with density diffusion is refused, at the line of
-/// `integrator(...)`, with what to change; an unknown integrator or a
-/// bad `euler_every` too.
+/// An unknown integrator or a bad `euler_every` is refused at its line,
+/// with what to change; density diffusion with the Verlet step, refused
+/// until it was applied a step late (eq. 1.8), is accepted.
 #[test]
 fn what_the_verlet_step_cannot_run_is_refused_at_its_line() {
     let base = "spacing(0.02);\nsound_speed(20.0);\ntank(0.4, 0.4);\nfluid_block(0.0, 0.0, 0.4, 0.2);\nrun_until(0.1);\n";
@@ -257,6 +319,7 @@ fn what_the_verlet_step_cannot_run_is_refused_at_its_line() {
     };
     assert!(load("integrator(\"verlet\");\n").is_ok());
     assert!(load("density_diffusion(\"fourtakas\", 0.1);\n").is_ok());
+    assert!(load("density_diffusion(\"fourtakas\", 0.1);\nintegrator(\"verlet\");\n").is_ok());
     let refused = |extra: &str| {
         let source = format!("{base}{extra}");
         let e = scene::load_source(&source, Path::new("s.rhai"), &Overrides::default())
@@ -264,12 +327,6 @@ fn what_the_verlet_step_cannot_run_is_refused_at_its_line() {
             .unwrap_or_else(|| panic!("{extra:?} was accepted"));
         e.to_string()
     };
-    let e = refused("density_diffusion(\"fourtakas\", 0.1);\nintegrator(\"verlet\");\n");
-    assert!(e.contains("s.rhai:7"), "{e}");
-    assert!(
-        e.contains("density diffusion") && e.contains("leapfrog"),
-        "{e}"
-    );
     let e = refused("integrator(\"verlett\");\n");
     assert!(
         e.contains("s.rhai:6") && e.contains("did you mean \"verlet\""),

@@ -139,6 +139,29 @@ pub struct Shares<'s, P: Path, Q: Summed, S: Summed> {
     pub sb: &'s mut S::Lanes<P>,
 }
 
+impl<P: Path, QA: Summed, QB: Summed, SA: Summed, SB: Summed> Shares<'_, P, (QA, QB), (SA, SB)> {
+    /// The shares of the two sums of a pair of terms that keep their sums
+    /// apart (`joint::Beside`): each term's own halves.
+    #[inline(always)]
+    pub fn halves(&mut self) -> (Shares<'_, P, QA, SA>, Shares<'_, P, QB, SB>) {
+        let (q, qb, s, sb) = (&mut *self.q, &mut *self.qb, &mut *self.s, &mut *self.sb);
+        (
+            Shares {
+                q: &mut q.0,
+                s: &mut s.0,
+                qb: &mut qb.0,
+                sb: &mut sb.0,
+            },
+            Shares {
+                q: &mut q.1,
+                s: &mut s.1,
+                qb: &mut qb.1,
+                sb: &mut sb.1,
+            },
+        )
+    }
+}
+
 /// A term of a pass that accumulates a `Q` per particle (the density rate
 /// f64, the acceleration `Vector`, the filter's output).
 pub trait PairTerm<Q: Summed>: Copy + Send + Sync {

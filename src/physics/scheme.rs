@@ -52,17 +52,24 @@ macro_rules! momentum_terms {
 
 /// Runs `$body` with `$t` bound to the continuity and momentum terms as
 /// one term of the joint sweep (`super::joint::Joint`, the one-sweep
-/// integrator): eq. 6 alone on the continuity side, since the Verlet
-/// step refuses density diffusion (`Pipeline::joint` runs the two passes
-/// in turn if a scheme has it).
+/// integrator). Density diffusion, if the scheme has it, sums beside eq.
+/// 6 with its rate kept apart (`super::joint::Apart`): the Verlet step
+/// applies it a step late (docs/method.md eq. 1.8).
 macro_rules! joint_terms {
     ($s:expr, |$t:ident| $body:expr) => {
         momentum_terms!($s, |momentum| {
-            let $t = $crate::physics::joint::Joint {
-                continuity: $crate::physics::continuity::Continuity,
-                momentum,
-            };
-            $body
+            let continuity = $crate::physics::continuity::Continuity;
+            match $s.diffusion {
+                None => {
+                    let $t = $crate::physics::joint::joint(continuity, momentum);
+                    $body
+                }
+                Some(diffusion) => {
+                    let apart = $crate::physics::joint::Beside(continuity, diffusion);
+                    let $t = $crate::physics::joint::joint(apart, momentum);
+                    $body
+                }
+            }
         })
     };
 }

@@ -96,17 +96,6 @@ impl Scene {
             )
             .hint("add density_diffusion(\"fourtakas\", 0.1), or choose boundary(\"adami\")"));
         }
-        // The three-level Verlet step amplifies the odd-even mode of a
-        // diffusive term by about 1 + lambda dt per step (docs/method.md
-        // eq. 1.7): delta-SPH's lambda dt, about 0.08 at cfl 0.2, took
-        // the seed case unstable within 161 steps at dx = 1 cm.
-        if self.run.integrator.one_sweep() && self.model.density_diffusion.is_some() {
-            return Err(err(
-                at(lines.integrator),
-                "integrator(\"verlet\") cannot run with density diffusion: the three-level step amplifies a diffusive term's odd-even mode by about 1 + lambda dt per step (with delta-SPH the seed case went unstable within 161 steps at dx = 1 cm)".into(),
-            )
-            .hint("drop density_diffusion(...), or use integrator(\"leapfrog\")"));
-        }
         // A tank with a body and no water is a dry drop onto the floor,
         // and water without a tank a free blob; with neither fluid nor
         // body there is nothing to move.
