@@ -111,8 +111,9 @@ compare(#{
 // The Wendland C2 variant (h = 1.5 dx, support 3 dx) is the configuration
 // measured closest to the experiment at dx = 5 mm (README); with particle
 // shifting (docs/method.md eq. 7.5) it comes closer to BEM and farther
-// from the experiment. The last two
-// take the one-sweep Verlet step (eq. 1.7), which cannot run delta-SPH.
+// from the experiment. The last four
+// take the one-sweep Verlet step (eq. 1.7; with delta-SPH its rate a step
+// late, eq. 1.8), the last two with the Wendland configuration.
 sweep(#{
     dx: [0.02, 0.014, 0.01, 0.007, 0.005],
     variants: [
@@ -130,5 +131,7 @@ sweep(#{
         #{ label: "LANS, difference form, Adami walls", model: "lans", lans_form: "difference", boundary: "adami" },
         #{ label: "NS, one-sweep Verlet step", model: "ns", integrator: "verlet" },
         #{ label: "NS, Adami walls, one-sweep Verlet step", model: "ns", boundary: "adami", integrator: "verlet" },
+        #{ label: "NS, Adami walls, Wendland C2, one-sweep Verlet step", model: "ns", boundary: "adami", kernel: "wendland", h_over_dx: 1.5, integrator: "verlet" },
+        #{ label: "NS + delta-SPH, Adami walls, Wendland C2, one-sweep Verlet step", model: "ns", boundary: "adami", density_diffusion: "fourtakas", kernel: "wendland", h_over_dx: 1.5, integrator: "verlet" },
     ],
 });
