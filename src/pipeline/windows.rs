@@ -8,7 +8,7 @@
 //! count, every row's slots must receive the shares of its two windows in
 //! one fixed order: the even window's first, then the odd one's.
 //!
-//! Until 25 December 2026 the even windows all ran, then the odd ones,
+//! Until 24 December 2026 the even windows all ran, then the odd ones,
 //! with a barrier between: with a dozen windows of unequal work per
 //! parity, one thread often sat idle at each barrier. Here each odd
 //! window waits only for its two even neighbours, and the windows are
