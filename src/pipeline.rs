@@ -249,7 +249,11 @@ impl Pipeline {
 
     /// The continuity pass's sums (`continuity`).
     fn continuity_sums(&mut self, ps: &mut Particles, nb: &Neighbours) {
-        let scheme = self.scheme;
+        self.continuity_sums_of(self.scheme, ps, nb);
+    }
+
+    /// The continuity pass's sums with the terms of `scheme`.
+    fn continuity_sums_of(&mut self, scheme: Scheme, ps: &mut Particles, nb: &Neighbours) {
         continuity_terms!(scheme, |terms| {
             if reads_volume(&terms) {
                 self.refresh_volume(ps);
@@ -321,10 +325,13 @@ impl Pipeline {
         }
         if !self.each_pair_once {
             self.continuity_sums(ps, nb);
-            if let Some(d) = self.scheme.diffusion.take() {
+            if self.scheme.diffusion.is_some() {
                 let with = ps.drho.clone();
-                self.continuity_sums(ps, nb);
-                self.scheme.diffusion = Some(d);
+                let without = Scheme {
+                    diffusion: None,
+                    ..self.scheme
+                };
+                self.continuity_sums_of(without, ps, nb);
                 self.state.diffusion_rate = with.iter().zip(&ps.drho).map(|(w, c)| w - c).collect();
             }
             self.momentum_sums(ps, nb);
