@@ -148,8 +148,9 @@ fn passes(c: &mut Criterion) {
         group.throughput(per_particle.clone());
         let scene = common::scene(target, "gaussian", &[("body", "true")]);
         let mut sim = splashdown::simulation::Simulation::new(&scene).expect("body scene");
+        let members = body::Members::of(&sim.particles);
         group.bench_function(id("body_reduction"), |b| {
-            b.iter(|| body::reduce_forces(black_box(&sim.particles), &mut sim.bodies))
+            b.iter(|| body::reduce_forces(black_box(&sim.particles), &mut sim.bodies, &members))
         });
     }
     group.finish();

@@ -523,15 +523,30 @@ pub fn rotate(angle: f64, local: &Vector) -> Vector {
     Vector::new(c * local.x - s * local.y, s * local.x + c * local.y)
 }
 
+/// The storage indices of the body particles, in storage order: what the
+/// loops over them (eqs. 19-21) walk, where they had tested every
+/// particle three or four times a step. Derived from `Particles::body`;
+/// the simulation takes it anew whenever the storage order changes (at
+/// each neighbour-list rebuild).
+#[derive(Clone, Debug, Default)]
+pub struct Members(Vec<u32>);
+
+impl Members {
+    pub fn of(ps: &Particles) -> Self {
+        let n = ps.len() as u32;
+        Members((0..n).filter(|&i| ps.body[i as usize] != NO_BODY).collect())
+    }
+
+    fn iter(&self) -> impl Iterator<Item = usize> + '_ {
+        self.0.iter().map(|&i| i as usize)
+    }
+}
+
 /// Places every body particle rigidly (eq. 21): its position from the
 /// body's pose and its half-step velocity u_c + omega_c x r_ca.
-pub fn place_particles(ps: &mut Particles, bodies: &[Body]) {
-    for i in 0..ps.len() {
-        let b = ps.body[i];
-        if b == NO_BODY {
-            continue;
-        }
-        let body = &bodies[b as usize];
+pub fn place_particles(ps: &mut Particles, bodies: &[Body], members: &Members) {
+    for i in members.iter() {
+        let body = &bodies[ps.body[i] as usize];
         let r = body.rotate(&ps.local(i));
         ps.pos[i] = body.centre + r;
         ps.vel_half[i] = body.vel_half + Vector::new(-r.y, r.x) * body.omega_half;
@@ -539,13 +554,9 @@ pub fn place_particles(ps: &mut Particles, bodies: &[Body]) {
 }
 
 /// Sets every body particle's end-of-step velocity u_c + omega_c x r_ca.
-pub fn set_velocities(ps: &mut Particles, bodies: &[Body]) {
-    for i in 0..ps.len() {
-        let b = ps.body[i];
-        if b == NO_BODY {
-            continue;
-        }
-        let body = &bodies[b as usize];
+pub fn set_velocities(ps: &mut Particles, bodies: &[Body], members: &Members) {
+    for i in members.iter() {
+        let body = &bodies[ps.body[i] as usize];
         let r = ps.pos[i] - body.centre;
         ps.vel[i] = body.vel + Vector::new(-r.y, r.x) * body.omega;
     }
@@ -553,17 +564,16 @@ pub fn set_velocities(ps: &mut Particles, bodies: &[Body]) {
 
 /// Eqs. 19 and 20: the force and torque on each body from its particles'
 /// accelerations, summed in storage order.
-pub fn reduce_forces(ps: &Particles, bodies: &mut [Body]) {
+pub fn reduce_forces(ps: &Particles, bodies: &mut [Body], members: &Members) {
     for body in bodies.iter_mut() {
         body.force = Vector::zeros();
         body.torque = 0.0;
     }
-    for i in 0..ps.len() {
-        let b = ps.body[i];
-        if b == NO_BODY || ps.kind[i] != Kind::Body {
+    for i in members.iter() {
+        if ps.kind[i] != Kind::Body {
             continue;
         }
-        let body = &mut bodies[b as usize];
+        let body = &mut bodies[ps.body[i] as usize];
         let f = ps.acc[i] * ps.mass[i];
         body.force += f;
         body.torque += cross(&(ps.pos[i] - body.centre), &f);

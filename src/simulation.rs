@@ -67,6 +67,9 @@ pub struct Simulation {
     /// The positions the list was built on (in storage order): what a
     /// restart needs to rebuild the very same list.
     built_on: Vec<crate::dim::Vector>,
+    /// The body particles' storage indices (`body::Members`), taken anew
+    /// at every rebuild.
+    members: body::Members,
     /// For each body, the largest distance of its particles from its centre (m).
     body_reach: Vec<f64>,
     pub pipeline: Pipeline,
@@ -151,6 +154,7 @@ impl Simulation {
             moved: 0.0,
             rebuilds: 0,
             built_on: Vec::new(),
+            members: body::Members::default(),
             body_reach: Vec::new(),
             pipeline,
             t: 0.0,
@@ -191,6 +195,7 @@ impl Simulation {
             ));
         }
         sim.body_reach = body_reach(&sim.particles, sim.bodies.len());
+        sim.members = body::Members::of(&sim.particles);
         sim.neighbours
             .set_after_only(sim.pipeline.reads_each_pair_once());
         sim.energy0 = sim.energy().total();
@@ -312,6 +317,7 @@ impl Simulation {
             return Err("its neighbour-list positions are not in cell order".into());
         }
         sim.neighbours.refill(grid, &sim.built_on);
+        sim.members = body::Members::of(&sim.particles);
         // The gravity of the tank's frame at the checkpoint's time, as the
         // last momentum pass left it.
         sim.tank_frame().map_err(|e| e.reason)?;
@@ -331,6 +337,7 @@ impl Simulation {
         self.built_on.clone_from(&self.particles.pos);
         self.pipeline.state.permute(&order);
         self.previous.permute(&order);
+        self.members = body::Members::of(&self.particles);
         self.list_skin = skin;
         self.moved = 0.0;
         self.rebuilds += 1;
@@ -403,7 +410,7 @@ impl Simulation {
         self.timings.momentum += t0.elapsed();
         if !self.bodies.is_empty() {
             let t1 = Instant::now();
-            body::reduce_forces(&self.particles, &mut self.bodies);
+            body::reduce_forces(&self.particles, &mut self.bodies, &self.members);
             if let Some(c) = &self.contact {
                 self.contact_omega = c.apply(&mut self.bodies);
             }
@@ -445,7 +452,7 @@ impl Simulation {
         for (i, b) in self.bodies.iter_mut().enumerate() {
             b.drift(tau, t).map_err(|e| motion_failed(i, e))?;
         }
-        body::place_particles(&mut self.particles, &self.bodies);
+        body::place_particles(&mut self.particles, &self.bodies, &self.members);
         Ok(())
     }
 
@@ -534,7 +541,7 @@ impl Simulation {
         integrator::second_kick(&mut self.particles, dt);
         if has_bodies {
             self.kick_bodies(dt, t_end, Body::second_kick)?;
-            body::set_velocities(&mut self.particles, &self.bodies);
+            body::set_velocities(&mut self.particles, &self.bodies, &self.members);
         }
         self.timings.integrate += t2.elapsed();
         self.check_state()?;
@@ -586,7 +593,7 @@ impl Simulation {
         if has_bodies {
             let t1 = Instant::now();
             self.kick_bodies(dt, t_end, Body::second_kick)?;
-            body::set_velocities(&mut self.particles, &self.bodies);
+            body::set_velocities(&mut self.particles, &self.bodies, &self.members);
             self.timings.integrate += t1.elapsed();
         }
         self.check_state()?;
