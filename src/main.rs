@@ -4,6 +4,7 @@
 use clap::{Parser, Subcommand};
 use splashdown::error::{Error, InputError};
 use splashdown::harness::cases::JobOptions;
+use splashdown::harness::replicas::Replicas;
 use splashdown::harness::shard::{self, Manifest, Shard};
 use splashdown::run::{self, RunOptions};
 use splashdown::scene::{self, params::parse_overrides};
@@ -136,6 +137,15 @@ enum Command {
         /// checkpoint, run the rest.
         #[arg(long, value_name = "DIR")]
         resume: Option<PathBuf>,
+        /// Run each run N times (default 1): the first as the scene gives
+        /// it, the others from starts jittered by --replica-jitter; sweep.md
+        /// gives each error's mean, spread and range over them.
+        #[arg(long, value_name = "N", default_value_t = 1)]
+        replicas: u32,
+        /// How far replicas 2..N move each fluid particle off its lattice
+        /// site, at most, as a fraction of dx.
+        #[arg(long, value_name = "FRACTION", default_value_t = splashdown::harness::replicas::DEFAULT_JITTER)]
+        replica_jitter: f64,
     },
     /// Write DIR/report.html: one self-contained page (every plot inlined)
     /// for a run's, a sweep's or a stability folder.
@@ -391,6 +401,8 @@ fn main() -> ExitCode {
             jobs,
             shard,
             resume,
+            replicas,
+            replica_jitter,
         } => {
             let out = match resumed_out(&scene, out, &resume, "sweep") {
                 Ok(o) => o,
@@ -401,9 +413,15 @@ fn main() -> ExitCode {
                 Err(code) => return code,
             };
             let planned = parse_overrides(&set)
-                .and_then(|base| Ok((base, splashdown::harness::plan::parse_vary(&vary)?)))
+                .and_then(|base| {
+                    let vary = splashdown::harness::plan::parse_vary(&vary)?;
+                    let replicas = Replicas::new(replicas, replica_jitter)?;
+                    Ok((base, vary, replicas))
+                })
                 .map_err(|msg| Error::from(InputError::new(&scene, msg)))
-                .and_then(|(base, vary)| splashdown::harness::plan::plan(&scene, &base, &vary));
+                .and_then(|(base, vary, replicas)| {
+                    splashdown::harness::plan::plan(&scene, &base, &vary, replicas)
+                });
             let planned = match planned {
                 Ok(p) => p,
                 Err(e) => return fail(e),

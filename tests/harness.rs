@@ -1,7 +1,7 @@
 //! The harness jobs through the real binary: `sweep` (one row per run,
 //! the report, the chart, the convergence table), `stability` (a verdict
 //! per case, the exit status) and `plot DIR` on their folders; and their
-//! bad input (exit status 2, the line named).
+//! bad input (exit status 2, the line named); `sweep --replicas`.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -726,19 +726,8 @@ fn two_shards_merged_are_the_unsharded_sweep_and_a_missing_or_doubled_shard_is_r
     let tmp = tempfile::tempdir().unwrap();
     let scene = write(tmp.path(), "still.rhai", STILL);
     let sweep = |out: &Path, extra: &[&str]| {
-        let mut args = vec![
-            "sweep",
-            scene.to_str().unwrap(),
-            "--vary",
-            "dx=0.04,0.03",
-            "--vary",
-            "c=20,30,40",
-            "--out",
-            out.to_str().unwrap(),
-        ];
-        args.extend_from_slice(extra);
-        let o = splashdown(&args);
-        assert!(o.status.success(), "{}", stderr(&o));
+        let vary = ["--vary", "dx=0.04,0.03", "--vary", "c=20,30,40"];
+        sweep_ok(&scene, &vary, out, extra);
     };
     let whole = tmp.path().join("whole");
     sweep(&whole, &[]);
@@ -1047,4 +1036,116 @@ compare(#{ quantity: "kinetic_energy", file: "long.csv", t_column: "t", value_co
     assert_eq!(cell(&header, row, "err_long_rms"), "");
     let md = std::fs::read_to_string(out.join("sweep.md")).unwrap();
     assert!(md.contains(" * |"), "{md}");
+}
+
+// `sweep --replicas N`: replica 1 is the run as the scene gives it, bit
+// for bit; the others start jittered, so their results differ; sweep.md
+// gives each error's mean, standard deviation and range over them; bad
+// values of the options are refused.
+
+/// Runs `sweep SCENE ARGS... --out OUT EXTRA...` and asserts it succeeded.
+fn sweep_ok(scene: &Path, args: &[&str], out: &Path, extra: &[&str]) {
+    let mut all = vec!["sweep", scene.to_str().unwrap()];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--out", out.to_str().unwrap()]);
+    all.extend_from_slice(extra);
+    let o = splashdown(&all);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+/// The dam break at dx = a/8 to 0.1 s, swept into `out` with `extra`.
+fn replicas_sweep(out: &Path, extra: &[&str]) {
+    let dx = format!("dx={}", 0.05715 / 8.0);
+    let args = ["--vary", &dx, "--set", "t_end=0.1", "--threads", "2"];
+    sweep_ok(&dam_break(), &args, out, extra);
+}
+
+#[test]
+fn replicas_repeat_each_run_from_jittered_starts_and_report_their_spread() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (one, three) = (tmp.path().join("one"), tmp.path().join("three"));
+    replicas_sweep(&one, &[]);
+    replicas_sweep(&three, &["--replicas", "3"]);
+
+    let (header, rows) = read_csv(&three.join("sweep.csv"));
+    assert_eq!(rows.len(), 3);
+    let runs: Vec<&str> = rows.iter().map(|r| cell(&header, r, "run")).collect();
+    let replica: Vec<&str> = rows.iter().map(|r| cell(&header, r, "replica")).collect();
+    assert_eq!(replica, ["1", "2", "3"]);
+    assert_eq!(runs[1], format!("{}_r2", runs[0]));
+    assert_eq!(runs[2], format!("{}_r3", runs[0]));
+    for r in &rows {
+        assert_eq!(cell(&header, r, "status"), "ok");
+    }
+
+    // Replica 1 is the run a sweep without replicas makes, bit for bit;
+    // the jittered ones differ from it and from each other.
+    let series = |dir: &Path, run: &str| std::fs::read(dir.join(run).join("series.csv")).unwrap();
+    let (h1, rows1) = read_csv(&one.join("sweep.csv"));
+    assert_eq!(rows1.len(), 1);
+    assert_eq!(cell(&h1, &rows1[0], "replica"), "1");
+    let plain = series(&one, cell(&h1, &rows1[0], "run"));
+    assert_eq!(series(&three, runs[0]), plain);
+    assert_ne!(series(&three, runs[1]), plain);
+    assert_ne!(series(&three, runs[2]), plain);
+    assert_ne!(series(&three, runs[1]), series(&three, runs[2]));
+
+    // sweep.md: every error's mean ± sample standard deviation [min, max]
+    // over the three, in mm, as computed here from sweep.csv.
+    let md = std::fs::read_to_string(three.join("sweep.md")).unwrap();
+    let section = md
+        .split("## Replicas")
+        .nth(1)
+        .expect("a replicas section")
+        .split("## ")
+        .next()
+        .unwrap();
+    let line = section
+        .lines()
+        .find(|l| l.contains("3 of 3"))
+        .unwrap_or_else(|| panic!("no row of three healthy replicas in\n{section}"));
+    let errors: Vec<&String> = header.iter().filter(|h| h.starts_with("err_")).collect();
+    assert!(!errors.is_empty());
+    let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+    for (k, column) in errors.iter().enumerate() {
+        let v: Vec<f64> = rows
+            .iter()
+            .map(|r| cell(&header, r, column).parse::<f64>().unwrap() * 1e3)
+            .collect();
+        let mean = v.iter().sum::<f64>() / 3.0;
+        let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 2.0).sqrt();
+        let (lo, hi) = (
+            v.iter().copied().fold(f64::INFINITY, f64::min),
+            v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        );
+        let want = format!("{mean:.2} ± {sd:.2} [{lo:.2}, {hi:.2}]");
+        // Cells: "", variant, dx, healthy, mean wall, then the errors.
+        assert_eq!(cells[5 + k], want, "{column} in {line}");
+    }
+}
+
+#[test]
+fn bad_replica_options_are_refused_with_what_to_give() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let scene = dam_break();
+    for (args, says) in [
+        (["--replicas", "0"], "--replicas 0"),
+        (["--replica-jitter", "0"], "--replica-jitter 0"),
+        (["--replica-jitter", "0.5"], "--replica-jitter 0.5"),
+    ] {
+        let o = splashdown(&[
+            "sweep",
+            scene.to_str().unwrap(),
+            "--vary",
+            "dx=0.02",
+            "--out",
+            out.to_str().unwrap(),
+            args[0],
+            args[1],
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
+        assert!(!out.join("sweep.csv").exists());
+    }
 }

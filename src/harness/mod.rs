@@ -3,7 +3,8 @@
 //! - [`sweep`] runs every variant and resolution that [`plan`] lays out and
 //!   reports error against wall time ([`sweep_report`]), with the observed
 //!   order of convergence and the Richardson extrapolation
-//!   ([`convergence`]);
+//!   ([`convergence`]), each run repeated from slightly different starts
+//!   where asked ([`replicas`]);
 //! - [`stability`] runs stiff and extreme cases, each with the verdict its
 //!   script expects;
 //! - both go through the one case loop of [`cases`];
@@ -14,6 +15,7 @@ pub mod cases;
 pub mod convergence;
 pub mod overlay;
 pub mod plan;
+pub mod replicas;
 pub mod shard;
 pub mod stability;
 pub mod sweep;

@@ -2,6 +2,7 @@
 //! scene's `sweep(...)` declaration, loaded and validated before the first
 //! starts, so bad input fails at once.
 
+use super::replicas::Replicas;
 use crate::error::{Error, InputError};
 use crate::scene::{self, params::Overrides, Scene, Sweep, Variant};
 use std::path::Path;
@@ -14,6 +15,8 @@ pub struct Planned {
     pub variant: String,
     /// The value of every varied parameter, in column order.
     pub values: Vec<(String, String)>,
+    /// Which replica of its run this is (1-based; `Replicas`).
+    pub replica: u32,
     pub scene: Scene,
 }
 
@@ -93,12 +96,14 @@ fn folder_name(text: &str) -> String {
 }
 
 /// Every run of the sweep, loaded with the base `--set` values, then the
-/// variant's, then the axes'. With `vary` empty the scene's own `sweep(...)`
-/// declaration is used.
+/// variant's, then the axes', each in `replicas.count` replicas (one after
+/// another). With `vary` empty the scene's own `sweep(...)` declaration is
+/// used.
 pub fn plan(
     path: &Path,
     base: &Overrides,
     vary: &[(String, Vec<String>)],
+    replicas: Replicas,
 ) -> Result<Vec<Planned>, Error> {
     let sweep = if vary.is_empty() {
         let scene = scene::load(path, base)?;
@@ -159,7 +164,7 @@ pub fn plan(
             if name.is_empty() {
                 name = "run".into();
             }
-            let values = columns
+            let values: Vec<(String, String)> = columns
                 .iter()
                 .map(|c| {
                     let v = scene
@@ -170,12 +175,17 @@ pub fn plan(
                     (c.clone(), v)
                 })
                 .collect();
-            planned.push(Planned {
-                name,
-                variant: variant.label.clone(),
-                values,
-                scene,
-            });
+            for k in 1..=replicas.count {
+                let mut scene = scene.clone();
+                replicas.apply(&mut scene, k);
+                planned.push(Planned {
+                    name: format!("{name}{}", Replicas::suffix(k)),
+                    variant: variant.label.clone(),
+                    values: values.clone(),
+                    replica: k,
+                    scene,
+                });
+            }
         }
     }
     let mut names: Vec<&str> = planned.iter().map(|p| p.name.as_str()).collect();

@@ -313,6 +313,7 @@ pub fn energy_plot(dir: &Path, cases: &[String]) -> Result<PathBuf, Error> {
                 points: points.iter().map(|&(t, e)| (t - t0, e)).collect(),
                 style: plot::Style::Line,
                 point_labels: Vec::new(),
+                bars: Vec::new(),
             });
         }
     }

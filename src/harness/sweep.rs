@@ -24,6 +24,8 @@ pub struct Row {
     pub values: Vec<(String, String)>,
     pub model: String,
     pub dx: f64,
+    /// Which replica of its run (1-based; `super::replicas`).
+    pub replica: u32,
     pub status: String,
     pub steps: u64,
     pub wall_seconds: f64,
@@ -113,6 +115,7 @@ impl Case for Planned {
             values: self.values.clone(),
             model: s.model.clone(),
             dx: s.dx,
+            replica: self.replica,
             status: s.status.clone(),
             steps: s.steps,
             wall_seconds: s.wall_seconds,

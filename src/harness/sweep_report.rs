@@ -2,6 +2,7 @@
 //! for `plot DIR`), `error_vs_runtime*.png` and `sweep.md`.
 
 use super::convergence::{observed_order, richardson};
+use super::replicas::{error_spread, groups, mean_wall, replicated};
 use super::sweep::Row;
 use crate::error::Error;
 use crate::output::plot;
@@ -25,9 +26,10 @@ fn error_columns(rows: &[Row]) -> Vec<(String, String)> {
 
 /// The columns of `sweep.csv` after the varied parameters (`dx` only when
 /// it is not one of them) and before the errors.
-const RUN_COLUMNS: [&str; 7] = [
+const RUN_COLUMNS: [&str; 8] = [
     "model_label",
     "dx",
+    "replica",
     "status",
     "steps",
     "wall_seconds",
@@ -61,6 +63,7 @@ pub fn write_csv(rows: &[Row], path: &Path) -> Result<(), Error> {
                 "variant" => r.variant.clone(),
                 "model_label" => r.model.clone(),
                 "dx" if !r.values.iter().any(|(n, _)| n == "dx") => format!("{}", r.dx),
+                "replica" => r.replica.to_string(),
                 "status" => r.status.clone(),
                 "steps" => r.steps.to_string(),
                 "wall_seconds" => format!("{:.3}", r.wall_seconds),
@@ -135,6 +138,8 @@ pub fn read_csv(dir: &Path) -> Result<Vec<Row>, Error> {
             values,
             model: get("model_label"),
             dx: f("dx"),
+            // A sweep.csv written before replicas ran each run once.
+            replica: get("replica").parse().unwrap_or(1),
             status: get("status"),
             steps: get("steps").parse().unwrap_or(0),
             wall_seconds: f("wall_seconds"),
@@ -218,6 +223,16 @@ fn variants(rows: &[Row]) -> Vec<&str> {
     v
 }
 
+/// A run's point on the error-against-wall-time chart: the means over
+/// its healthy replicas, and their range of the error when there are
+/// several.
+struct ChartPoint {
+    wall: f64,
+    error: f64,
+    label: String,
+    range: Option<(f64, f64)>,
+}
+
 /// `error_vs_runtime.png` for the first error column and
 /// `error_vs_runtime_<column>.png` for every other one: error against wall
 /// time, log-log, one line per variant through its healthy runs, each point
@@ -243,16 +258,24 @@ pub fn plots(rows: &[Row], dir: &Path) -> Result<Vec<PathBuf>, Error> {
         let mut curves = Vec::new();
         let mut shown_unit = unit.clone();
         for v in variants(rows) {
-            let mut pts: Vec<(f64, f64, String)> = rows
+            // One point per run: the mean over its healthy replicas, with
+            // their range as a bar when there are several.
+            let mut pts: Vec<ChartPoint> = groups(rows)
                 .iter()
-                .filter(|r| r.variant == v && r.healthy())
-                .filter_map(|r| {
-                    let (e, u) = shown(r.error(column)?, unit);
+                .filter(|g| g[0].variant == v)
+                .filter_map(|g| {
+                    let e = error_spread(g, column)?;
+                    let (mean, u) = shown(e.mean, unit);
                     shown_unit = u;
-                    Some((r.wall_seconds, e, point_label(r)))
+                    Some(ChartPoint {
+                        wall: mean_wall(g)?,
+                        error: mean,
+                        label: point_label(g[0]),
+                        range: (e.n > 1).then(|| (shown(e.min, unit).0, shown(e.max, unit).0)),
+                    })
                 })
                 .collect();
-            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            pts.sort_by(|a, b| a.wall.total_cmp(&b.wall));
             let unstable = rows
                 .iter()
                 .filter(|r| r.variant == v && !r.healthy())
@@ -265,9 +288,12 @@ pub fn plots(rows: &[Row], dir: &Path) -> Result<Vec<PathBuf>, Error> {
             };
             curves.push(plot::Curve {
                 label,
-                points: pts.iter().map(|p| (p.0, p.1)).collect(),
+                points: pts.iter().map(|p| (p.wall, p.error)).collect(),
                 style: plot::Style::LineMarkers,
-                point_labels: pts.into_iter().map(|p| p.2).collect(),
+                bars: (pts.iter())
+                    .filter_map(|p| p.range.map(|(lo, hi)| (p.wall, lo, hi)))
+                    .collect(),
+                point_labels: pts.into_iter().map(|p| p.label).collect(),
             });
         }
         let key = column.trim_start_matches("err_");
@@ -344,16 +370,20 @@ pub fn report(rows: &[Row], about: &About, dir: &Path) -> String {
         .first()
         .map(|r| r.values.iter().map(|(n, _)| n.as_str()).collect())
         .unwrap_or_default();
+    let replicated = replicated(rows);
     s += "| variant | ";
     for p in &params {
         s += &format!("{p} | ");
+    }
+    if replicated {
+        s += "replica | ";
     }
     s += "status | steps | wall (s) | particles | particle-steps/s |";
     for (c, u) in &cols {
         s += &format!(" {} ({}) |", c.trim_start_matches("err_"), shown(0.0, u).1);
     }
     s += "\n|---|";
-    for _ in 0..params.len() + 5 + cols.len() {
+    for _ in 0..params.len() + replicated as usize + 5 + cols.len() {
         s += "---|";
     }
     s += "\n";
@@ -361,6 +391,9 @@ pub fn report(rows: &[Row], about: &About, dir: &Path) -> String {
         s += &format!("| {} | ", r.variant);
         for (_, v) in &r.values {
             s += &format!("{v} | ");
+        }
+        if replicated {
+            s += &format!("{} | ", r.replica);
         }
         s += &format!(
             "{} | {} | {:.1} | {} | {:.3e} |",
@@ -382,18 +415,21 @@ pub fn report(rows: &[Row], about: &About, dir: &Path) -> String {
             s += &format!("- `{}`: {}\n", r.run, r.reason);
         }
     }
+    if replicated {
+        s += &replicas_table(rows, &cols);
+    }
     s += "\n## Convergence with dx\n\n";
-    s += "Observed order: the least-squares slope of ln(error) against ln(dx) over a variant's healthy runs. ";
+    s += "Observed order: the least-squares slope of ln(error) against ln(dx) over a variant's healthy runs (with replicas, their mean at each dx). ";
     s += "Richardson: e(dx) = e0 + C dx^p through the three finest healthy spacings; e0 is the error left at dx -> 0 ";
     s += "(the model's own error against the reference), shown only when the three are monotone with 0.05 <= p <= 8, and flagged when it comes out below zero.\n\n";
     s += "| variant | error | runs | observed order | Richardson p | Richardson e0 | finest dx (mm) | error there |\n";
     s += "|---|---|---|---|---|---|---|---|\n";
     for v in variants(rows) {
         for (c, u) in &cols {
-            let mut pts: Vec<(f64, f64)> = rows
+            let mut pts: Vec<(f64, f64)> = groups(rows)
                 .iter()
-                .filter(|r| r.variant == v && r.healthy())
-                .filter_map(|r| Some((r.dx, r.error(c)?)))
+                .filter(|g| g[0].variant == v)
+                .filter_map(|g| Some((g[0].dx, error_spread(g, c)?.mean)))
                 .collect();
             pts.sort_by(|a, b| a.0.total_cmp(&b.0));
             pts.dedup_by(|a, b| a.0 == b.0);
@@ -433,6 +469,54 @@ pub fn report(rows: &[Row], about: &About, dir: &Path) -> String {
         }
     }
     s += &point_by_point(rows, dir);
+    s
+}
+
+/// The replicas section of `sweep.md`: per run (variant and dx), how many
+/// replicas stayed healthy, their mean wall time, and each error's mean,
+/// sample standard deviation and range over the healthy ones.
+fn replicas_table(rows: &[Row], cols: &[(String, String)]) -> String {
+    let mut s = String::from("\n## Replicas\n\n");
+    s += "Each run repeated from starts whose fluid particles sit up to a small fraction of dx off the lattice ";
+    s += "(`sweep --replicas`, `--replica-jitter`; replica 1 as the scene gives it). ";
+    s += "Per run: the healthy replicas, their mean wall time, and each error as mean ± standard deviation [smallest, largest] over them. ";
+    s += "A difference between two runs within that spread is not one the sweep can tell.\n\n";
+    s += "| variant | dx (mm) | healthy | mean wall (s) |";
+    for (c, u) in cols {
+        s += &format!(" {} ({}) |", c.trim_start_matches("err_"), shown(0.0, u).1);
+    }
+    s += "\n|---|---|---|---|";
+    for _ in cols {
+        s += "---|";
+    }
+    s += "\n";
+    for g in groups(rows) {
+        let v = g[0].variant.as_str();
+        let healthy = g.iter().filter(|r| r.healthy()).count();
+        let wall = mean_wall(&g).map_or("—".into(), |w| format!("{w:.1}"));
+        s += &format!(
+            "| {} | {} | {healthy} of {} | {wall} |",
+            if v.is_empty() { "runs" } else { v },
+            mm(g[0].dx),
+            g.len()
+        );
+        for (c, u) in cols {
+            match error_spread(&g, c) {
+                Some(e) => {
+                    let f = |x: f64| shown(x, u).0;
+                    s += &format!(
+                        " {:.2} ± {:.2} [{:.2}, {:.2}] |",
+                        f(e.mean),
+                        f(e.sd),
+                        f(e.min),
+                        f(e.max)
+                    )
+                }
+                None => s += " — |",
+            }
+        }
+        s += "\n";
+    }
     s
 }
 
@@ -481,8 +565,13 @@ fn point_by_point(rows: &[Row], dir: &Path) -> String {
                     }
                 };
                 let table = &mut tables[k];
-                if (table.runs.last()).is_none_or(|(run, dx, _)| *run != r.variant || *dx != r.dx) {
-                    table.runs.push((r.variant.clone(), r.dx, Vec::new()));
+                let label = match (r.replica, r.variant.as_str()) {
+                    (1, v) => v.to_string(),
+                    (k, "") => format!("runs (replica {k})"),
+                    (k, v) => format!("{v} (replica {k})"),
+                };
+                if (table.runs.last()).is_none_or(|(run, dx, _)| *run != label || *dx != r.dx) {
+                    table.runs.push((label, r.dx, Vec::new()));
                 }
                 let i = match table.t.iter().position(|&x| x == t) {
                     Some(i) => i,

@@ -80,6 +80,7 @@ pub fn write(dir: &Path, scene: &Scene, sim: &Simulation) -> Result<Vec<PathBuf>
             points: points.iter().map(|q| (q.s, q.p)).collect(),
             style: plot::Style::LineMarkers,
             point_labels: Vec::new(),
+            bars: Vec::new(),
         };
         plot::line_plot(
             &png_path,

@@ -187,6 +187,7 @@ pub fn comparison_plots(
                     plot::Style::Markers
                 },
                 point_labels: Vec::new(),
+                bars: Vec::new(),
             });
         }
         let Some((c, (ts, t0, vs))) = axes else {
@@ -203,6 +204,7 @@ pub fn comparison_plots(
                         .collect(),
                     style: plot::Style::Line,
                     point_labels: Vec::new(),
+                    bars: Vec::new(),
                 });
             }
         }
@@ -256,6 +258,7 @@ pub(super) fn body_force_plot(
                 points,
                 style: plot::Style::Line,
                 point_labels: Vec::new(),
+                bars: Vec::new(),
             })
         })
         .collect();

@@ -133,6 +133,7 @@ pub(super) fn check(
             points: points.clone(),
             style: plot::Style::Line,
             point_labels: Vec::new(),
+            bars: Vec::new(),
         }];
         if let Some(o) = &o {
             errors.push(entry(c, o));
@@ -154,6 +155,7 @@ pub(super) fn check(
                 points: theory,
                 style: plot::Style::Line,
                 point_labels: Vec::new(),
+                bars: Vec::new(),
             });
         }
         outputs.push(column_plot(scene, &c.column, &c.reference, &curves, dir)?);

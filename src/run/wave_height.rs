@@ -106,6 +106,7 @@ pub(super) fn check(
             points: points.clone(),
             style: plot::Style::Line,
             point_labels: Vec::new(),
+            bars: Vec::new(),
         }];
         let mean = w.as_ref().map_or(0.0, |w| w.mean);
         for (side, sign) in [("crest", 1.0), ("trough", -1.0)] {
@@ -118,6 +119,7 @@ pub(super) fn check(
                 points: vec![(c.from, level), (c.to, level)],
                 style: plot::Style::Line,
                 point_labels: Vec::new(),
+                bars: Vec::new(),
             });
         }
         if let Some(w) = &w {

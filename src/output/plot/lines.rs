@@ -67,12 +67,19 @@ pub fn line_plot(
 
 /// Draws a line plot on `root` (see [`line_plot`]).
 fn draw_line_plot(root: &Canvas, text: &AxisText, curves: &[Curve], log_log: bool) -> DrawResult {
-    let usable: Vec<Vec<(f64, f64)>> = curves
+    let usable: Vec<Drawable> = curves
         .iter()
-        .map(|c| usable_points(&c.points, log_log))
+        .map(|c| Drawable {
+            points: usable_points(&c.points, log_log),
+            bars: (c.bars.iter())
+                .map(|&(x, lo, hi)| usable_points(&[(x, lo), (x, hi)], log_log))
+                .filter(|ends| ends.len() == 2)
+                .collect(),
+        })
         .collect();
     root.fill(&WHITE)?;
-    let all_points = || usable.iter().flatten();
+    let all_points =
+        || (usable.iter()).flat_map(|d| d.points.iter().chain(d.bars.iter().flatten()));
     let x_data = Span::covering(all_points().map(|p| p.0));
     let y_data = Span::covering(all_points().map(|p| p.1));
     let (Some(x), Some(y)) = (x_data, y_data) else {
@@ -101,6 +108,13 @@ fn draw_line_plot(root: &Canvas, text: &AxisText, curves: &[Curve], log_log: boo
         let axes = (x.lo..x.hi, y.lo..y.hi);
         draw_curves(&chart, text, curves, &usable, axes, (&x_format, &y_format))
     }
+}
+
+/// What of a curve can be drawn: its usable points, and its bars whose
+/// two ends are usable (`usable_points`).
+pub(super) struct Drawable {
+    points: Vec<(f64, f64)>,
+    bars: Vec<Vec<(f64, f64)>>,
 }
 
 /// Title and axis labels of a chart.
@@ -231,7 +245,7 @@ pub(super) fn draw_curves<X, Y>(
     root: &Canvas,
     text: &AxisText,
     curves: &[Curve],
-    usable: &[Vec<(f64, f64)>],
+    usable: &[Drawable],
     axes: (X, Y),
     tick_labels: (&TickFormatter, &TickFormatter),
 ) -> DrawResult
@@ -265,7 +279,7 @@ where
     for (index, drawable) in usable.iter().enumerate() {
         let colour = CURVE_COLOURS[index % CURVE_COLOURS.len()];
         let line = colour.stroke_width(2);
-        let points = drawable.iter().copied();
+        let points = drawable.points.iter().copied();
         match curves[index].style {
             Style::Line => chart.draw_series(LineSeries::new(points, line))?,
             Style::Dashed => chart.draw_series(DashedLineSeries::new(points, 10, 6, line))?,
@@ -279,8 +293,19 @@ where
         };
     }
 
+    for (index, drawable) in usable.iter().enumerate() {
+        let colour = CURVE_COLOURS[index % CURVE_COLOURS.len()];
+        for ends in &drawable.bars {
+            chart.draw_series(LineSeries::new(
+                ends.iter().copied(),
+                colour.stroke_width(2),
+            ))?;
+        }
+    }
+
     // Point labels pair with the points only when none was skipped.
     for (index, (curve, drawable)) in curves.iter().zip(usable).enumerate() {
+        let drawable = &drawable.points;
         if curve.point_labels.is_empty() || curve.point_labels.len() != drawable.len() {
             continue;
         }
@@ -321,6 +346,7 @@ mod tests {
                 points: sine,
                 style: Style::Line,
                 point_labels: Vec::new(),
+                bars: Vec::new(),
             },
             Curve {
                 label: "with gaps".into(),
@@ -332,6 +358,7 @@ mod tests {
                 ],
                 style: Style::Markers,
                 point_labels: Vec::new(),
+                bars: Vec::new(),
             },
         ];
         for (name, log_log) in [("linear.png", false), ("loglog.png", true)] {
@@ -354,6 +381,7 @@ mod tests {
             points: vec![(f64::NAN, 1.0), (2.0, f64::NAN)],
             style: Style::Dashed,
             point_labels: Vec::new(),
+            bars: Vec::new(),
         }];
         let nan_path = dir.join("nan.png");
         line_plot(&nan_path, "All NaN", "x", "y", &all_nan, true).unwrap();
@@ -371,6 +399,7 @@ mod tests {
             points: vec![(1.0, 2.0)],
             style,
             point_labels: vec!["a point".into()],
+            bars: Vec::new(),
         })
         .collect();
         for log_log in [false, true] {
@@ -384,6 +413,7 @@ mod tests {
             points: (0..10).map(|i| (f64::from(i), 1e5)).collect(),
             style: Style::Line,
             point_labels: Vec::new(),
+            bars: Vec::new(),
         }];
         // More curves than the legend has room for: still a chart.
         let many: Vec<Curve> = (0..200)
@@ -392,6 +422,7 @@ mod tests {
                 points: vec![(0.0, f64::from(i)), (1.0, f64::from(i) + 1.0)],
                 style: Style::Line,
                 point_labels: Vec::new(),
+                bars: Vec::new(),
             })
             .collect();
         let many_path = dir.join("many.png");

@@ -63,6 +63,9 @@ pub struct Curve {
     pub style: Style,
     /// Text written beside each point (empty: none), e.g. a resolution.
     pub point_labels: Vec<String>,
+    /// Vertical bars (x, y_low, y_high) in the curve's colour, e.g. the
+    /// range of a run's replicas (empty: none).
+    pub bars: Vec<(f64, f64, f64)>,
 }
 
 /// A plot failed to draw or write; the message names the file.
