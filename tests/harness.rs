@@ -1004,14 +1004,7 @@ compare(#{ quantity: "kinetic_energy", file: "long.csv", t_column: "t", value_co
 "#,
     );
     let out = tmp.path().join("out");
-    let o = splashdown(&[
-        "sweep",
-        scene.to_str().unwrap(),
-        "--vary",
-        "dx=0.02",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = sweep_at(&scene, &out, &[]);
     let (header, rows) = read_csv(&out.join("sweep.csv"));
     assert_eq!(rows.len(), 1, "{}", stderr(&o));
     let row = &rows[0];
@@ -1044,6 +1037,14 @@ compare(#{ quantity: "kinetic_energy", file: "long.csv", t_column: "t", value_co
 // for bit; the others start jittered, so their results differ; sweep.md
 // gives each error's mean, standard deviation and range over them; bad
 // values of the options are refused.
+
+/// Runs `sweep SCENE --vary dx=0.02 --out OUT EXTRA...`.
+fn sweep_at(scene: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut all = vec!["sweep", scene.to_str().unwrap(), "--vary", "dx=0.02"];
+    all.extend_from_slice(&["--out", out.to_str().unwrap()]);
+    all.extend_from_slice(extra);
+    splashdown(&all)
+}
 
 /// Runs `sweep SCENE ARGS... --out OUT EXTRA...` and asserts it succeeded.
 fn sweep_ok(scene: &Path, args: &[&str], out: &Path, extra: &[&str]) {
@@ -1143,16 +1144,7 @@ fn bad_replica_options_are_refused_with_what_to_give() {
         ),
         (&["--replica-jitter", "0.001"], "without --replicas N"),
     ] {
-        let mut argv = vec![
-            "sweep",
-            scene.to_str().unwrap(),
-            "--vary",
-            "dx=0.02",
-            "--out",
-            out.to_str().unwrap(),
-        ];
-        argv.extend_from_slice(args);
-        let o = splashdown(&argv);
+        let o = sweep_at(&scene, &out, args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
         assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
         assert!(!out.join("sweep.csv").exists());
