@@ -1004,7 +1004,7 @@ compare(#{ quantity: "kinetic_energy", file: "long.csv", t_column: "t", value_co
 "#,
     );
     let out = tmp.path().join("out");
-    let o = sweep_at(&scene, &out, &[]);
+    let o = sweep_with(&scene, &["--vary", "dx=0.02"], &out, &[]);
     let (header, rows) = read_csv(&out.join("sweep.csv"));
     assert_eq!(rows.len(), 1, "{}", stderr(&o));
     let row = &rows[0];
@@ -1038,21 +1038,18 @@ compare(#{ quantity: "kinetic_energy", file: "long.csv", t_column: "t", value_co
 // gives each error's mean, standard deviation and range over them; bad
 // values of the options are refused.
 
-/// Runs `sweep SCENE --vary dx=0.02 --out OUT EXTRA...`.
-fn sweep_at(scene: &Path, out: &Path, extra: &[&str]) -> Output {
-    let mut all = vec!["sweep", scene.to_str().unwrap(), "--vary", "dx=0.02"];
+/// Runs `sweep SCENE ARGS... --out OUT EXTRA...`.
+fn sweep_with(scene: &Path, args: &[&str], out: &Path, extra: &[&str]) -> Output {
+    let mut all = vec!["sweep", scene.to_str().unwrap()];
+    all.extend_from_slice(args);
     all.extend_from_slice(&["--out", out.to_str().unwrap()]);
     all.extend_from_slice(extra);
     splashdown(&all)
 }
 
-/// Runs `sweep SCENE ARGS... --out OUT EXTRA...` and asserts it succeeded.
+/// `sweep_with`, asserting that the sweep succeeded.
 fn sweep_ok(scene: &Path, args: &[&str], out: &Path, extra: &[&str]) {
-    let mut all = vec!["sweep", scene.to_str().unwrap()];
-    all.extend_from_slice(args);
-    all.extend_from_slice(&["--out", out.to_str().unwrap()]);
-    all.extend_from_slice(extra);
-    let o = splashdown(&all);
+    let o = sweep_with(scene, args, out, extra);
     assert!(o.status.success(), "{}", stderr(&o));
 }
 
@@ -1144,7 +1141,7 @@ fn bad_replica_options_are_refused_with_what_to_give() {
         ),
         (&["--replica-jitter", "0.001"], "without --replicas N"),
     ] {
-        let o = sweep_at(&scene, &out, args);
+        let o = sweep_with(&scene, &["--vary", "dx=0.02"], &out, args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
         assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
         assert!(!out.join("sweep.csv").exists());
