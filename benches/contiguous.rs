@@ -25,7 +25,6 @@
 
 mod common;
 
-use common::setup;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use splashdown::kernel::{Gaussian, Kernel};
 use splashdown::lanes::{Isa, Path, F4, LANES};
@@ -201,21 +200,9 @@ fn contiguous(c: &mut Criterion) {
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(3));
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .expect("a thread pool");
+    let one = common::one_thread();
     for target in [40_000, 160_000] {
-        let (mut ps, mut list, mut pl) = setup(target, "gaussian");
-        // The list a run keeps (each pair once), on the same order (the
-        // particles are sorted already).
-        let radius = list.radius();
-        list.set_after_only(true);
-        list.rebuild(&mut ps, radius);
-        // Velocities that vary in space, so that the sums are not zero.
-        for (u, x) in ps.vel_half.iter_mut().zip(&ps.pos) {
-            *u = splashdown::dim::Vector::new((7.0 * x.y).sin(), (5.0 * x.x).cos());
-        }
+        let (mut ps, list, mut pl) = common::setup_each_pair_once(target);
         let n = ps.len();
         let kernel = Gaussian::new(pl.h);
         let isa = Isa::chosen();

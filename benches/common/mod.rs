@@ -109,6 +109,28 @@ pub fn setup_with(
     (ps, list, pipeline)
 }
 
+/// A pool of one thread, for the benchmarks of one core's passes.
+pub fn one_thread() -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a thread pool")
+}
+
+/// `setup` with the list a run keeps (each pair once), on the same order
+/// (the particles are sorted already), and velocities that vary in space,
+/// (sin 7y, cos 5x), so that the sums are not zero.
+pub fn setup_each_pair_once(target: usize) -> (Particles, Neighbours, Pipeline) {
+    let (mut ps, mut list, pl) = setup(target, "gaussian");
+    let radius = list.radius();
+    list.set_after_only(true);
+    list.rebuild(&mut ps, radius);
+    for (u, x) in ps.vel_half.iter_mut().zip(&ps.pos) {
+        *u = splashdown::dim::Vector::new((7.0 * x.y).sin(), (5.0 * x.x).cos());
+    }
+    (ps, list, pl)
+}
+
 /// Moves every fluid particle by a deterministic pseudo-random offset of at
 /// most `amplitude` in each coordinate (a 64-bit LCG), so that the lattice
 /// is not perfectly regular.
