@@ -25,7 +25,9 @@
 //!   f64, a's sums and b's shares alike.
 //!
 //! Each reads b's values by one load per lane (`_gather` in the name:
-//! by the AVX2 gather instruction instead). Before timing, each twin is
+//! by the AVX2 gather instruction instead). `continuity_f64_w4` is the
+//! f64 continuity twin one group of four per iteration, rows padded to
+//! a multiple of four: the pipeline's loop without its machinery. Before timing, each twin is
 //! checked against the pipeline's result, relative to the largest rate
 //! of a fluid particle: f64 to round-off (1e-12), f32 within 1 % (a
 //! wrong term would be off by its whole size); the figures are printed.
@@ -63,24 +65,38 @@ mod twins {
     /// Pairs per iteration.
     pub const W: usize = 8;
 
-    /// Each particle's later neighbours, rows padded with a itself to a
-    /// multiple of `W`.
+    /// Each particle's later neighbours, each row padded with a itself to
+    /// a multiple of `W` (`start`, `b`) and, for `continuity_f64_w4`, of
+    /// four (`start4`, `b4`).
     pub struct Rows {
         pub start: Vec<usize>,
         pub b: Vec<u32>,
+        pub start4: Vec<usize>,
+        pub b4: Vec<u32>,
     }
 
     impl Rows {
         pub fn new(list: &Neighbours, n: usize) -> Rows {
+            let four = Self::padded(list, n, 4);
+            let mut r = Self::padded(list, n, W);
+            (r.start4, r.b4) = (four.start, four.b);
+            r
+        }
+        pub fn padded(list: &Neighbours, n: usize, w: usize) -> Rows {
             let (mut start, mut b) = (vec![0], Vec::new());
             for a in 0..n {
                 b.extend(list.after(a).iter().map(|b| b as u32));
-                while !(b.len() - start[a]).is_multiple_of(W) {
+                while !(b.len() - start[a]).is_multiple_of(w) {
                     b.push(a as u32);
                 }
                 start.push(b.len());
             }
-            Rows { start, b }
+            Rows {
+                start,
+                b,
+                start4: Vec::new(),
+                b4: Vec::new(),
+            }
         }
     }
 
@@ -283,6 +299,16 @@ mod twins {
         ]
     }
 
+    /// u_a, v_a and m_a, each in every lane.
+    #[inline(always)]
+    unsafe fn own_f64(f: &Fields, a: usize) -> (__m256d, __m256d, __m256d) {
+        (
+            _mm256_set1_pd(f.u[a]),
+            _mm256_set1_pd(f.v[a]),
+            _mm256_set1_pd(f.m[a]),
+        )
+    }
+
     /// Continuity, f64 pair arithmetic.
     #[target_feature(enable = "avx2")]
     pub unsafe fn continuity_f64<const HW: bool>(
@@ -293,11 +319,7 @@ mod twins {
     ) {
         drho.fill(0.0);
         for a in 0..f.x.len() {
-            let (ua, va, ma) = (
-                _mm256_set1_pd(f.u[a]),
-                _mm256_set1_pd(f.v[a]),
-                _mm256_set1_pd(f.m[a]),
-            );
+            let (ua, va, ma) = own_f64(f, a);
             let mut sum = [_mm256_setzero_pd(); 2];
             for c in rows.b[rows.start[a]..rows.start[a + 1]].chunks_exact(W) {
                 let (rx, ry) = r_ab::<HW>(f, a, c);
@@ -314,6 +336,41 @@ mod twins {
                 scatter_add(drho, c, share);
             }
             drho[a] += total(sum);
+        }
+    }
+
+    /// Continuity, f64, one group of four per iteration over the rows
+    /// padded to a multiple of four, in four partial sums: the pipeline's
+    /// loop without its batch of groups ahead, its row's last partial
+    /// group and its two-byte offsets.
+    #[target_feature(enable = "avx2")]
+    pub unsafe fn continuity_f64_w4(k: &Kern, f: &Fields, rows: &Rows, drho: &mut [f64]) {
+        use splashdown::kernel::Kernel;
+        drho.fill(0.0);
+        for a in 0..f.x.len() {
+            let (ua, va, ma) = own_f64(f, a);
+            let (xa, ya) = (_mm256_set1_pd(f.x[a]), _mm256_set1_pd(f.y[a]));
+            let mut sum = _mm256_setzero_pd();
+            for c in rows.b4[rows.start4[a]..rows.start4[a + 1]].chunks_exact(4) {
+                let rx = _mm256_sub_pd(xa, gather4::<false>(&f.x, c, 0));
+                let ry = _mm256_sub_pd(ya, gather4::<false>(&f.y, c, 0));
+                let r2 = _mm256_add_pd(_mm256_mul_pd(rx, rx), _mm256_mul_pd(ry, ry));
+                let mut r2a = [0.0; 4];
+                _mm256_storeu_pd(r2a.as_mut_ptr(), r2);
+                let g = k.gauss.grad_factor_lanes::<Avx2, 4>(&r2a);
+                let g = _mm256_loadu_pd(g.as_ptr());
+                let ux = _mm256_sub_pd(ua, gather4::<false>(&f.u, c, 0));
+                let uy = _mm256_sub_pd(va, gather4::<false>(&f.v, c, 0));
+                let dot = _mm256_add_pd(_mm256_mul_pd(ux, rx), _mm256_mul_pd(uy, ry));
+                let ug = _mm256_mul_pd(dot, g);
+                sum = _mm256_add_pd(sum, _mm256_mul_pd(gather4::<false>(&f.m, c, 0), ug));
+                let mut l = [0.0; 4];
+                _mm256_storeu_pd(l.as_mut_ptr(), _mm256_mul_pd(ug, ma));
+                for (j, d) in l.into_iter().enumerate() {
+                    *drho.get_unchecked_mut(*c.get_unchecked(j) as usize) += d;
+                }
+            }
+            drho[a] += total([sum, _mm256_setzero_pd()]);
         }
     }
 
@@ -519,6 +576,7 @@ fn single(c: &mut Criterion) {
         let (drho_ref, acc_ref) = (ps.drho.clone(), ps.acc.clone());
         let fields = Fields::new(&ps, &ps.p);
         let rows = Rows::new(&list, n);
+
         let kern = Kern::new(pl.h, pl.mu);
         let fluid: Vec<usize> = (0..n).filter(|&i| ps.kind[i] == Kind::Fluid).collect();
         let gravity = pl.gravity;
@@ -529,7 +587,7 @@ fn single(c: &mut Criterion) {
         // The twins as (name, check's tolerance, pass), the continuity
         // twins writing d rho/dt into the first array. (Each is called
         // only on this CPU, which has AVX2: checked above.)
-        let twins: [(&str, f64, Pass); 8] = [
+        let twins: [(&str, f64, Pass); 9] = [
             ("continuity_f64", 1e-12, |k, f, r, d, _| unsafe {
                 continuity_f64::<false>(k, f, r, d)
             }),
@@ -541,6 +599,9 @@ fn single(c: &mut Criterion) {
             }),
             ("continuity_f32_gather", 1e-2, |k, f, r, d, _| unsafe {
                 continuity_f32::<true>(k, f, r, d)
+            }),
+            ("continuity_f64_w4", 1e-12, |k, f, r, d, _| unsafe {
+                continuity_f64_w4(k, f, r, d)
             }),
             ("momentum_f64", 1e-12, momentum_f64::<false>),
             ("momentum_f32", 1e-2, momentum_f32::<false>),
@@ -568,7 +629,7 @@ fn single(c: &mut Criterion) {
         // This machine's speed moves by a third within seconds: the twins
         // and the pipeline's two passes interleaved, 30 rounds, the
         // fastest of each, all on the one thread of `one`.
-        let mut best = [f64::INFINITY; 10];
+        let mut best = [f64::INFINITY; 11];
         let ms = |start: std::time::Instant| start.elapsed().as_secs_f64() * 1e3;
         one.install(|| {
             for _ in 0..30 {
@@ -580,10 +641,10 @@ fn single(c: &mut Criterion) {
                 }
                 let start = std::time::Instant::now();
                 pl.continuity(&mut ps, &list);
-                best[8] = best[8].min(ms(start));
+                best[9] = best[9].min(ms(start));
                 let start = std::time::Instant::now();
                 pl.momentum(&mut ps, &list);
-                best[9] = best[9].min(ms(start));
+                best[10] = best[10].min(ms(start));
             }
         });
         let names = twins.map(|t| t.0);
