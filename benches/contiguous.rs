@@ -30,7 +30,6 @@ use splashdown::kernel::{Gaussian, Kernel};
 use splashdown::lanes::{Isa, Path, F4, LANES};
 use splashdown::particles::Particles;
 use std::hint::black_box;
-use std::time::Duration;
 
 /// The particles by component, in the order of a grid of cells
 /// `radius / k` wide, with `LANES` padding entries at the end (far away,
@@ -196,10 +195,7 @@ fn continuity_by_cell<P: Path>(
 }
 
 fn contiguous(c: &mut Criterion) {
-    let mut group = c.benchmark_group("contiguous");
-    group
-        .sample_size(10)
-        .measurement_time(Duration::from_secs(3));
+    let mut group = common::one_core_group(c, "contiguous");
     let one = common::one_thread();
     for target in [40_000, 160_000] {
         let (mut ps, list, mut pl) = common::setup_each_pair_once(target);

@@ -52,7 +52,6 @@
 mod common;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use std::time::Duration;
 
 #[cfg(target_arch = "x86_64")]
 mod twins {
@@ -111,12 +110,12 @@ mod twins {
         pub p_rho2: Vec<f64>,
         pub vol: Vec<f64>,
         pub rho: Vec<f64>,
-        pub u32: Vec<f32>,
-        pub v32: Vec<f32>,
-        pub m32: Vec<f32>,
-        pub p_rho2_32: Vec<f32>,
-        pub vol32: Vec<f32>,
-        pub rho32: Vec<f32>,
+        pub u_f32: Vec<f32>,
+        pub v_f32: Vec<f32>,
+        pub m_f32: Vec<f32>,
+        pub p_rho2_f32: Vec<f32>,
+        pub vol_f32: Vec<f32>,
+        pub rho_f32: Vec<f32>,
     }
 
     impl Fields {
@@ -132,12 +131,12 @@ mod twins {
             Fields {
                 x: f(&|i| ps.pos[i].x),
                 y: f(&|i| ps.pos[i].y),
-                u32: single(&u),
-                v32: single(&v),
-                m32: single(&m),
-                p_rho2_32: single(&p_rho2),
-                vol32: single(&vol),
-                rho32: single(&rho),
+                u_f32: single(&u),
+                v_f32: single(&v),
+                m_f32: single(&m),
+                p_rho2_f32: single(&p_rho2),
+                vol_f32: single(&vol),
+                rho_f32: single(&rho),
                 u,
                 v,
                 m,
@@ -384,7 +383,7 @@ mod twins {
     ) {
         drho.fill(0.0);
         for a in 0..f.x.len() {
-            let (ua, va) = (_mm256_set1_ps(f.u32[a]), _mm256_set1_ps(f.v32[a]));
+            let (ua, va) = (_mm256_set1_ps(f.u_f32[a]), _mm256_set1_ps(f.v_f32[a]));
             let ma = _mm256_set1_pd(f.m[a]);
             let mut sum = [_mm256_setzero_pd(); 2];
             for c in rows.b[rows.start[a]..rows.start[a + 1]].chunks_exact(W) {
@@ -392,8 +391,8 @@ mod twins {
                 let (rx, ry) = (to_f32(rx[0], rx[1]), to_f32(ry[0], ry[1]));
                 let r2 = _mm256_add_ps(_mm256_mul_ps(rx, rx), _mm256_mul_ps(ry, ry));
                 let g = grad_factor_f32(k, r2);
-                let ux = _mm256_sub_ps(ua, gather8::<HW>(&f.u32, c));
-                let uy = _mm256_sub_ps(va, gather8::<HW>(&f.v32, c));
+                let ux = _mm256_sub_ps(ua, gather8::<HW>(&f.u_f32, c));
+                let uy = _mm256_sub_ps(va, gather8::<HW>(&f.v_f32, c));
                 let dot = _mm256_add_ps(_mm256_mul_ps(ux, rx), _mm256_mul_ps(uy, ry));
                 let ug = to_f64(_mm256_mul_ps(dot, g));
                 let mut share = [_mm256_setzero_pd(); 2];
@@ -493,11 +492,11 @@ mod twins {
         let one = _mm256_set1_ps(1.0);
         let zero = _mm256_setzero_ps();
         for a in 0..f.x.len() {
-            let (ua, va) = (_mm256_set1_ps(f.u32[a]), _mm256_set1_ps(f.v32[a]));
+            let (ua, va) = (_mm256_set1_ps(f.u_f32[a]), _mm256_set1_ps(f.v_f32[a]));
             let (ma, pa, vola) = (
-                _mm256_set1_ps(f.m32[a]),
-                _mm256_set1_ps(f.p_rho2_32[a]),
-                _mm256_set1_ps(f.vol32[a]),
+                _mm256_set1_ps(f.m_f32[a]),
+                _mm256_set1_ps(f.p_rho2_f32[a]),
+                _mm256_set1_ps(f.vol_f32[a]),
             );
             let inv_rho_a = _mm256_set1_ps((1.0 / f.rho[a]) as f32);
             let (mut sx, mut sy) = ([_mm256_setzero_pd(); 2], [_mm256_setzero_pd(); 2]);
@@ -508,20 +507,22 @@ mod twins {
                 let g = grad_factor_f32(k, r2);
                 let (gx, gy) = (_mm256_mul_ps(rx, g), _mm256_mul_ps(ry, g));
                 let inv = _mm256_div_ps(one, _mm256_add_ps(r2, _mm256_set1_ps(k.eta2 as f32)));
-                let ux = _mm256_sub_ps(ua, gather8::<HW>(&f.u32, c));
-                let uy = _mm256_sub_ps(va, gather8::<HW>(&f.v32, c));
-                let pp = _mm256_add_ps(pa, gather8::<HW>(&f.p_rho2_32, c));
-                let fa = _mm256_mul_ps(_mm256_sub_ps(zero, gather8::<HW>(&f.m32, c)), pp);
+                let ux = _mm256_sub_ps(ua, gather8::<HW>(&f.u_f32, c));
+                let uy = _mm256_sub_ps(va, gather8::<HW>(&f.v_f32, c));
+                let pp = _mm256_add_ps(pa, gather8::<HW>(&f.p_rho2_f32, c));
+                let fa = _mm256_mul_ps(_mm256_sub_ps(zero, gather8::<HW>(&f.m_f32, c)), pp);
                 let fb = _mm256_mul_ps(ma, pp);
                 let common = _mm256_mul_ps(
                     _mm256_mul_ps(_mm256_set1_ps(k.two_mu as f32), _mm256_mul_ps(r2, g)),
                     inv,
                 );
-                let va_ =
-                    _mm256_mul_ps(_mm256_mul_ps(common, gather8::<HW>(&f.vol32, c)), inv_rho_a);
+                let va_ = _mm256_mul_ps(
+                    _mm256_mul_ps(common, gather8::<HW>(&f.vol_f32, c)),
+                    inv_rho_a,
+                );
                 let vb_ = _mm256_div_ps(
                     _mm256_sub_ps(zero, _mm256_mul_ps(common, vola)),
-                    gather8::<HW>(&f.rho32, c),
+                    gather8::<HW>(&f.rho_f32, c),
                 );
                 let dax = to_f64(_mm256_add_ps(_mm256_mul_ps(gx, fa), _mm256_mul_ps(ux, va_)));
                 let day = to_f64(_mm256_add_ps(_mm256_mul_ps(gy, fa), _mm256_mul_ps(uy, va_)));
@@ -554,10 +555,7 @@ fn single(c: &mut Criterion) {
         eprintln!("single: this CPU has no AVX2; nothing to measure");
         return;
     }
-    let mut group = c.benchmark_group("single");
-    group
-        .sample_size(10)
-        .measurement_time(Duration::from_secs(3));
+    let mut group = common::one_core_group(c, "single");
     let one = common::one_thread();
     for target in [40_000, 160_000] {
         let (mut ps, list, mut pl) = common::setup_each_pair_once(target);

@@ -109,6 +109,19 @@ pub fn setup_with(
     (ps, list, pipeline)
 }
 
+/// A benchmark group of ten samples over 3 s each, for the benchmarks of
+/// one core's passes at 40k and 160k particles.
+pub fn one_core_group<'c>(
+    c: &'c mut criterion::Criterion,
+    name: &str,
+) -> criterion::BenchmarkGroup<'c, criterion::measurement::WallTime> {
+    let mut group = c.benchmark_group(name);
+    group
+        .sample_size(10)
+        .measurement_time(std::time::Duration::from_secs(3));
+    group
+}
+
 /// A pool of one thread, for the benchmarks of one core's passes.
 pub fn one_thread() -> rayon::ThreadPool {
     rayon::ThreadPoolBuilder::new()
